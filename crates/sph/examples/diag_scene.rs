@@ -1,6 +1,7 @@
 //! Diagnostic run of a scene file with the SPH solver: prints, every `every` steps, the time
 //! step, the fastest moving particle (speed, position, pressure) and the lowest moving particle.
-//! `cargo run --release -p landslide-sph --example diag_scene -- scene.json steps [every]`
+//! `cargo run --release -p landslide-sph --example diag_scene -- scene.json steps [every] [id]`
+//! (with `id`, that particle is printed instead of the fastest one)
 
 use landslide_core::{parse_scene_str, seed_particles, Phase, SceneSource, Solver};
 use landslide_sph::Sph;
@@ -9,9 +10,11 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let path = args
         .get(1)
-        .expect("usage: diag_scene scene.json steps [every]");
+        .expect("usage: diag_scene scene.json steps [every] [id]");
     let steps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(100);
     let every: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
+    // Optional stable id to follow instead of the fastest particle.
+    let follow: Option<u64> = args.get(4).and_then(|s| s.parse().ok());
     let text = std::fs::read_to_string(path).expect("read scene");
     let src = SceneSource::new(path, ".");
     let scene = parse_scene_str(&text, &src)
@@ -45,7 +48,13 @@ fn main() {
                     }
                 }
             }
-            let i = best.1;
+            let i = match follow {
+                Some(id) => (0..st.len())
+                    .find(|&k| st.id[k] as u64 == id)
+                    .unwrap_or(best.1),
+                None => best.1,
+            };
+            let best = (st.velocity[i].norm(), i);
             let sig = st.stress.as_ref().map(|s| s[i]);
             println!(
                 "step {k} t {t:.4} dt {dt:.3e} vmax {:.3} at {:?} id {} p {:.3e} rho {:.1} sig {:?}",

@@ -83,8 +83,11 @@ pub struct SphNumerics {
     pub density_diffusion: DensityDiffusion,
     /// δ of the density diffusion (default 0.1).
     pub delta: f64,
-    /// Artificial viscosity α (Monaghan 1992; default 0.01, DualSPHysics' water value).
-    pub artificial_viscosity: f64,
+    /// Artificial viscosity α (Monaghan 1992). Default 0.01 (DualSPHysics' water value) when
+    /// every material is an EOS law, 0.1 when the scene has an elastoplastic (full-stress) law
+    /// (Bui et al. 2008 use 0.1 for soil): with 0.01 the Mohr–Coulomb slab of
+    /// `mediterranean-2d` blows up by t = 2.6 s, with 0.1 it slides for 24 s and more.
+    pub artificial_viscosity: Option<f64>,
     /// Wall model (default `adami`).
     pub boundary: BoundaryModel,
     /// Wall layers of boundary particles (default: ⌈2h/dp⌉, the kernel support: 3 in 2D).
@@ -96,8 +99,9 @@ pub struct SphNumerics {
     pub artificial_stress: f64,
     /// Exponent n of f = W(r)/W(dp) in the artificial stress (default 4).
     pub artificial_stress_exponent: i32,
-    /// Elastoplastic laws: Shepard-smooth the stress every this many steps (default 20,
-    /// 0 disables).
+    /// Elastoplastic laws: Shepard-smooth the stress every this many steps (default 1, every
+    /// step: with 20 the elastic block of `incline-block-2d` grew stress noise of 50 × ρgH
+    /// and blew up at t = 0.07 s; with 1 it slides at the analytic acceleration; 0 disables).
     pub stress_smoothing_interval: usize,
     /// Reorder the particles by cell every this many steps, for memory locality (default 1;
     /// the cell list and neighbour lists are rebuilt every step regardless).
@@ -125,13 +129,13 @@ impl Default for SphNumerics {
             verlet_reset_steps: 40,
             density_diffusion: DensityDiffusion::Fourtakas,
             delta: 0.1,
-            artificial_viscosity: 0.01,
+            artificial_viscosity: None,
             boundary: BoundaryModel::Adami,
             boundary_layers: None,
             kernel_correction: true,
             artificial_stress: 0.3,
             artificial_stress_exponent: 4,
-            stress_smoothing_interval: 20,
+            stress_smoothing_interval: 1,
             viscosity_cap_factor: 1.0,
             hydrostatic_init: true,
             reorder_interval: 1,
@@ -141,6 +145,27 @@ impl Default for SphNumerics {
 }
 
 impl SphNumerics {
+    /// Artificial viscosity α for EOS-only scenes when the scene does not set it.
+    pub const WATER_ARTIFICIAL_VISCOSITY: f64 = 0.01;
+    /// Artificial viscosity α for scenes with an elastoplastic law when the scene does not
+    /// set it.
+    pub const SOIL_ARTIFICIAL_VISCOSITY: f64 = 0.1;
+
+    /// Fill the defaults that depend on the scene's laws.
+    pub fn resolve_defaults(&mut self, any_full_stress: bool) {
+        self.artificial_viscosity.get_or_insert(if any_full_stress {
+            Self::SOIL_ARTIFICIAL_VISCOSITY
+        } else {
+            Self::WATER_ARTIFICIAL_VISCOSITY
+        });
+    }
+
+    /// Artificial viscosity α (after `resolve_defaults`; the water value before).
+    pub fn alpha(&self) -> f64 {
+        self.artificial_viscosity
+            .unwrap_or(Self::WATER_ARTIFICIAL_VISCOSITY)
+    }
+
     /// Parse `numerics.sph` (`Null` = defaults) and check ranges.
     pub fn from_value(value: &serde_json::Value, file: &str) -> Result<Self, SceneError> {
         let base = "numerics.sph";
@@ -182,7 +207,10 @@ impl SphNumerics {
         if !(parsed.delta.is_finite() && parsed.delta >= 0.0) {
             return Err(err("delta", "expected a non-negative number"));
         }
-        if !(parsed.artificial_viscosity.is_finite() && parsed.artificial_viscosity >= 0.0) {
+        if parsed
+            .artificial_viscosity
+            .is_some_and(|a| !(a.is_finite() && a >= 0.0))
+        {
             return Err(err(
                 "artificial_viscosity",
                 "expected a non-negative number",

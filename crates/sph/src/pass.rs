@@ -83,6 +83,12 @@ pub struct PassInput<'a, const D: usize> {
     pub mu: &'a [f64],
     /// Fourtakas hydrostatic factor ρ0/c0² of the particle's material (0 = Molteni).
     pub khyd: &'a [f64],
+    /// Full-stress (elastoplastic) moving particle (`STRESS` only).
+    pub fs: &'a [bool],
+    /// Stress over ρ² in the pairs of full-stress particles with walls: compressive part of
+    /// the particle's own stress, and of the wall's extrapolated stress
+    /// (`stress::wall_pair_stress`; `STRESS` only).
+    pub wc: &'a [SMatrix<f64, D, D>],
 }
 
 /// Constants of the pass.
@@ -130,6 +136,11 @@ pub struct Deriv<const D: usize> {
     pub drho: f64,
     /// max_j |h v_ij·x_ij/(r²+η²)| (acoustic–viscous time-step bound).
     pub visc: f64,
+    /// Kernel support filled by material of the particle's own kind, Σ_j V_j W_ij over
+    /// same-material moving neighbours including itself (≈ 1 inside, ≈ 0.5 on a flat free
+    /// surface; `STRESS` only, else 1). A full-stress particle with little support has left
+    /// the body (see `stress::release_detached`).
+    pub support: f64,
 }
 
 impl<const D: usize> Default for Deriv<D> {
@@ -138,6 +149,7 @@ impl<const D: usize> Default for Deriv<D> {
             acc: SVector::zeros(),
             drho: 0.0,
             visc: 0.0,
+            support: 1.0,
         }
     }
 }
@@ -195,6 +207,7 @@ fn wall_particle<const D: usize, S: Shape>(
         acc: SVector::zeros(),
         drho: pi.rho * div,
         visc: 0.0,
+        support: 1.0,
     }
 }
 
@@ -216,6 +229,8 @@ fn moving_particle<
     let h = prm.kernel.h;
     let pi = inp.pd[i];
     let sri = if STRESS { inp.sr2[i] } else { SMatrix::zeros() };
+    let fsi = STRESS && inp.fs[i];
+    let wci = if fsi { inp.wc[i] } else { SMatrix::zeros() };
     let art = STRESS && prm.art;
     let ari = if art { inp.art[i] } else { SMatrix::zeros() };
     let (vgi, etai) = if VISC || GRAD {
@@ -235,6 +250,11 @@ fn moving_particle<
     let mut wslip = 0.0;
     let mut a_m = SMatrix::<f64, D, D>::zeros();
     let mut b_m = SMatrix::<f64, D, D>::zeros();
+    let mut support = if STRESS {
+        pi.vol * prm.kernel.w_of::<S>(0.0)
+    } else {
+        1.0
+    };
     for &j in nl.of(i) {
         let j = j as usize;
         if j == i {
@@ -259,13 +279,17 @@ fn moving_particle<
         // particle's own stress term is dropped too (wet = 0).
         let wet = pj.wet as f64;
         let force = if STRESS {
-            if pj.wall() {
-                // Full-stress particle against a wall: pressures only, the particle's own
-                // term compressive only (pw2). With σ_i in this pair the one-sided wall sum acts
-                // as a jump from σ_i to the wall's −p_w I; under tension (σ_i > 0) that jump
-                // pulls the particle *into* the wall, which then compresses nothing (the wall
-                // is out of the velocity gradient), so the tension kept growing: this is what
-                // drove the toe particle of mediterranean-2d through the seabed.
+            if pj.group == pi.group {
+                support += pj.vol * prm.kernel.w_of::<S>(r);
+            }
+            if pj.wall() && fsi {
+                // Full-stress particle against a wall: the compressive parts of its own stress
+                // and of the wall's extrapolated stress (see `stress::wall_pair_stress`): the
+                // particle's own term cancels over a full support as in the interior, and
+                // neither side pulls. (With σ_i in this pair under tension, the one-sided wall
+                // sum pulled the toe particle of mediterranean-2d *into* the seabed.)
+                (wci * wet + inp.wc[j]) * gw - gw * pi_ij
+            } else if pj.wall() {
                 gw * (-(pi.pw2 * wet + pj.pr2) - pi_ij)
             } else {
                 (sri * wet + inp.sr2[j]) * gw - gw * pi_ij
@@ -291,7 +315,10 @@ fn moving_particle<
                 // v_i − v_g = 2 (v_i·n) n, v_i·n < 0), so the velocity gradient sees the
                 // impermeable wall (compression) but no wall shear; a particle moving away
                 // sees the wall move with it (a wall cannot pull, so no tension from it).
-                // Leaving these walls out made L one-sided next to the wall.
+                // Leaving these walls out made L one-sided next to the wall; leaving them out
+                // of A and B only while the particle recedes made B jump whenever v_i·n changed
+                // sign, and the toe particle resting on the base of mediterranean-2d then
+                // oscillated between 0.7 MPa compression and 4 MPa tension within 50 steps.
                 let dvg = if SLIP && full == 0.0 {
                     let n = inp.normal[j];
                     n * (2.0 * pi.v.dot(&n).min(0.0))
@@ -310,7 +337,11 @@ fn moving_particle<
         if SLIP {
             // Slip and friction walls: normal pressure force only (projected after the sum).
             let slip = 1.0 - full;
-            acc_slip += gw * (-(pi.pw2 * wet + pj.pr2) * pj.m * slip);
+            acc_slip += if fsi {
+                (wci * wet + inp.wc[j]) * gw * (pj.m * slip)
+            } else {
+                gw * (-(pi.pw2 * wet + pj.pr2) * pj.m * slip)
+            };
             nsum += inp.normal[j] * (-f * slip);
             musum += inp.mu[j] * (-f);
             wslip += -f * slip;
@@ -351,17 +382,40 @@ fn moving_particle<
             a_m
         };
     }
-    let drho = pi.rho * div + 2.0 * prm.delta * h * pi.c * diff;
-    Deriv { acc: a, drho, visc }
+    // Full-stress particles keep their volume m/ρ0: their volumetric state is in the stress,
+    // integrated from the corrected velocity gradient. Continuity with the uncorrected
+    // gradient let it drift (ρ/ρ0 down to 0.5 at the spreading back of mediterranean-2d while
+    // |p|/K < 1 %), which inflated the particle's volume, hid its separation from the body
+    // (the kernel support Σ V_j W_ij grew with it) and scaled its σ/ρ² force by 4.
+    let drho = if fsi {
+        0.0
+    } else {
+        pi.rho * div + 2.0 * prm.delta * h * pi.c * diff
+    };
+    Deriv {
+        acc: a,
+        drho,
+        visc,
+        support,
+    }
 }
 
-/// Inverse of a 2×2 or 3×3 matrix; identity when it is (nearly) singular (isolated particle),
-/// which falls back to the uncorrected gradient.
+/// Smallest det B for which the kernel correction is applied. B ≈ I inside a body, det B ≈ 0.25
+/// on a flat free surface and ≈ 0.06 at a right-angled corner (2D); below this bound the
+/// particle has a handful of neighbours on one side and B⁻¹ would amplify their velocity
+/// differences (up to 1000× with the former bound 1e-3): a detached particle of
+/// mediterranean-2d rejoining the mass took a stress of −250 kPa in a few steps and was thrown
+/// back up the slope at 42 m/s. Such particles get the uncorrected gradient.
+pub const MIN_CORRECTION_DET: f64 = 0.1;
+
+/// Inverse of a 2×2 or 3×3 matrix; identity when its determinant is below
+/// `MIN_CORRECTION_DET` (few neighbours, all on one side), which falls back to the uncorrected
+/// gradient.
 pub fn inverse_or_identity<const D: usize>(m: &SMatrix<f64, D, D>) -> SMatrix<f64, D, D> {
     let mut inv = SMatrix::<f64, D, D>::identity();
     if D == 2 {
         let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-        if det.abs() > 1e-3 {
+        if det.abs() > MIN_CORRECTION_DET {
             inv[(0, 0)] = m[(1, 1)] / det;
             inv[(1, 1)] = m[(0, 0)] / det;
             inv[(0, 1)] = -m[(0, 1)] / det;
@@ -373,7 +427,7 @@ pub fn inverse_or_identity<const D: usize>(m: &SMatrix<f64, D, D>) -> SMatrix<f6
         let c01 = c(1, 2) * c(2, 0) - c(1, 0) * c(2, 2);
         let c02 = c(1, 0) * c(2, 1) - c(1, 1) * c(2, 0);
         let det = c(0, 0) * c00 + c(0, 1) * c01 + c(0, 2) * c02;
-        if det.abs() > 1e-3 {
+        if det.abs() > MIN_CORRECTION_DET {
             let id = 1.0 / det;
             inv[(0, 0)] = c00 * id;
             inv[(1, 0)] = c01 * id;

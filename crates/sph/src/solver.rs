@@ -5,11 +5,13 @@ use crate::kernel::{Cubic, KernelKind, Wendland};
 use crate::numerics::{BoundaryModel, DensityDiffusion, Integrator, SphNumerics};
 use crate::pass::{delta, interact, Deriv, PassInput, PassParams, Pd};
 use crate::stress::{
-    artificial_stress, smooth_stress, update_eos_laws, update_full_stress_laws, LawParams,
+    artificial_stress, smooth_stress, update_eos_laws, update_full_stress_laws, wall_pair_stress,
+    LawParams,
 };
 use crate::walls::{wall_points, WallContact};
+use landslide_core::geometry::Boundary;
 use landslide_core::neighbour::{CellList, NeighbourList, Periodic};
-use landslide_core::scene::{Scene, SceneError};
+use landslide_core::scene::{ContactSpec, Scene, SceneError};
 use landslide_core::{MethodReport, OptionalColumns, ParticleStore, Phase, Solver, StepError};
 use landslide_rheology::{Eos, PressureSource, Rheology};
 use nalgebra::{SMatrix, SVector};
@@ -36,6 +38,8 @@ pub enum Stage {
     Verlet,
     /// Shepard smoothing of the full stress (every `stress_smoothing_interval` steps).
     SmoothStress,
+    /// Kinematic wall contact of full-stress particles (see `Sph::wall_contact`).
+    WallContact,
     /// Non-finite check.
     Check,
 }
@@ -55,6 +59,7 @@ impl Stage {
             Stage::Correct => "symplectic corrector",
             Stage::Verlet => "Verlet update",
             Stage::SmoothStress => "stress smoothing",
+            Stage::WallContact => "kinematic wall contact (full-stress particles)",
             Stage::Check => "non-finite check",
         }
     }
@@ -109,6 +114,9 @@ struct Work<const D: usize> {
     vg: Vec<SVector<f64, D>>,
     is_wall: Vec<bool>,
     khyd: Vec<f64>,
+    /// Full-stress moving particle, and the stresses of full-stress–wall pairs (`flags.full`).
+    fs: Vec<bool>,
+    wc: Vec<SMatrix<f64, D, D>>,
 }
 
 impl<const D: usize> Default for Work<D> {
@@ -119,6 +127,8 @@ impl<const D: usize> Default for Work<D> {
             vg: Vec::new(),
             is_wall: Vec::new(),
             khyd: Vec::new(),
+            fs: Vec::new(),
+            wc: Vec::new(),
         }
     }
 }
@@ -167,6 +177,10 @@ pub struct Sph<const D: usize> {
     n_wall: usize,
     height_scale: f64,
     periodic: Option<Periodic>,
+    /// The scene's boundaries (kinematic wall contact of full-stress particles).
+    boundaries: Vec<Boundary<D>>,
+    /// Particle-steps on which `wall_contact` moved a particle back onto a wall face.
+    wall_contacts: usize,
 }
 
 impl<const D: usize> Sph<D> {
@@ -174,7 +188,13 @@ impl<const D: usize> Sph<D> {
     /// `numerics.sph`, the stage list, and a first force evaluation (for the first dt).
     pub fn new(scene: &Scene<D>, mut store: ParticleStore<D>) -> Result<Self, SceneError> {
         let file = scene.file_label.as_str();
-        let num = SphNumerics::from_value(&scene.numerics.sph, file)?;
+        let mut num = SphNumerics::from_value(&scene.numerics.sph, file)?;
+        num.resolve_defaults(
+            scene
+                .materials
+                .iter()
+                .any(|m| Rheology::<D>::pressure_source(&m.law) == PressureSource::FullStress),
+        );
         if scene.materials.is_empty() {
             return Err(SceneError::new(
                 file,
@@ -251,9 +271,8 @@ impl<const D: usize> Sph<D> {
             let eta_max = Rheology::<D>::max_apparent_viscosity(&m.law);
             // Viscous stress below 1 % of the artificial viscosity's equivalent dynamic
             // viscosity ρ0 α h c0 / 8 (Monaghan 2005) changes nothing measurable: skip it.
-            let nu_art = m.density * num.artificial_viscosity * h * c0 / 8.0;
-            let negligible =
-                !full_stress && num.artificial_viscosity > 0.0 && eta_max < 0.01 * nu_art;
+            let nu_art = m.density * num.alpha() * h * c0 / 8.0;
+            let negligible = !full_stress && num.alpha() > 0.0 && eta_max < 0.01 * nu_art;
             if full_stress {
                 flags.full = true;
             } else if negligible {
@@ -414,7 +433,7 @@ impl<const D: usize> Sph<D> {
         if num.hydrostatic_init && g > 0.0 {
             hydrostatic_density(&mut store, &mats, wall_mat, major, up, g, dp);
         }
-        let plan = Self::build_plan(&num, &flags);
+        let plan = Self::build_plan(&num, &flags, scene.boundaries.is_empty());
         let n = store.len();
         let n_stages = plan.len();
         let mut sph = Sph {
@@ -460,6 +479,8 @@ impl<const D: usize> Sph<D> {
             n_wall: walls.len(),
             height_scale,
             periodic,
+            boundaries: scene.boundaries.clone(),
+            wall_contacts: 0,
         };
         for i in 0..n {
             sph.store.volume[i] = sph.store.mass[i] / sph.store.density[i];
@@ -479,7 +500,7 @@ impl<const D: usize> Sph<D> {
         Ok(sph)
     }
 
-    fn build_plan(num: &SphNumerics, f: &Flags) -> Vec<Stage> {
+    fn build_plan(num: &SphNumerics, f: &Flags, boundaries_empty: bool) -> Vec<Stage> {
         let mut p = vec![Stage::Bin, Stage::Pressure];
         if f.art {
             p.push(Stage::ArtificialStress);
@@ -505,6 +526,9 @@ impl<const D: usize> Sph<D> {
         }
         if f.full && num.stress_smoothing_interval > 0 {
             p.push(Stage::SmoothStress);
+        }
+        if f.full && !boundaries_empty {
+            p.push(Stage::WallContact);
         }
         p.push(Stage::Check);
         p
@@ -739,9 +763,39 @@ impl<const D: usize> Sph<D> {
                     }
                 });
         }
+        if self.flags.full {
+            self.wall_pair_stress();
+        }
         if self.flags.stress {
             self.ghost_velocities();
         }
+    }
+
+    /// Stresses of full-stress particles in their wall pairs (`stress::wall_pair_stress`).
+    fn wall_pair_stress(&mut self) {
+        let st = &self.store;
+        let Some(stress) = st.stress.as_deref() else {
+            return;
+        };
+        let (mats, w) = (&self.mats, &mut self.work);
+        w.fs.clear();
+        w.fs.extend(
+            (0..st.len()).map(|i| {
+                st.phase[i] != Phase::Boundary && mats[st.material[i] as usize].full_stress
+            }),
+        );
+        wall_pair_stress(
+            &self.kernel,
+            &self.nl,
+            &st.position,
+            &st.density,
+            &w.is_wall,
+            &w.fs,
+            &self.gravity,
+            &self.periodic,
+            stress,
+            &mut w.wc,
+        );
     }
 
     /// Velocities for the viscous term and the velocity gradient. No-slip Adami walls get the
@@ -809,13 +863,15 @@ impl<const D: usize> Sph<D> {
             normal: &self.normal,
             mu: &self.mu,
             khyd: &self.work.khyd,
+            fs: &self.work.fs,
+            wc: &self.work.wc,
         };
         let h = self.kernel.h;
         let f = self.flags;
         let prm = PassParams {
             kernel: self.kernel,
             gravity: self.gravity,
-            alpha: self.num.artificial_viscosity,
+            alpha: self.num.alpha(),
             delta: if self.num.density_diffusion == DensityDiffusion::None {
                 0.0
             } else {
@@ -895,10 +951,12 @@ impl<const D: usize> Sph<D> {
             let mut empty = Vec::new();
             let state = st.plastic_state.as_mut().unwrap_or(&mut empty);
             if let Some(stress) = st.stress.as_mut() {
+                let deriv = &self.deriv;
                 update_full_stress_laws(
                     &self.laws,
                     &st.material,
                     &self.work.is_wall,
+                    &|i| deriv[i].support,
                     &self.vgrad,
                     &st.density,
                     dt,
@@ -1042,6 +1100,56 @@ impl<const D: usize> Sph<D> {
         }
     }
 
+    /// Kinematic contact of full-stress particles with the scene's boundaries, after the
+    /// position update: a particle found behind a wall face (φ < 0) is put back on it and loses
+    /// its velocity into the wall, and with a friction wall its tangential velocity is reduced
+    /// by at most μ times the normal velocity removed (Bardenhagen et al. 2001; the MPM grid
+    /// contact of this workbench). The wall-pair stresses keep particles off the face almost
+    /// always; this is the guarantee the stress pairs cannot give at a toe whose particles are
+    /// in tension or detached (no compressive stress to push with): mediterranean-2d's front
+    /// particles crossed the base after 10–13 s without it. Counted in `report()`.
+    fn wall_contact(&mut self) {
+        let st = &mut self.store;
+        let (mats, boundaries) = (&self.mats, &self.boundaries);
+        let (phase, material) = (&st.phase, &st.material);
+        let hits: usize = st
+            .position
+            .par_iter_mut()
+            .zip(st.velocity.par_iter_mut())
+            .enumerate()
+            .with_min_len(1024)
+            .map(|(i, (x, v))| {
+                if phase[i] == Phase::Boundary || !mats[material[i] as usize].full_stress {
+                    return 0;
+                }
+                let mut hit = 0;
+                for b in boundaries {
+                    let (phi, n) = b.distance_and_normal(x);
+                    if phi >= 0.0 || !phi.is_finite() {
+                        continue;
+                    }
+                    hit = 1;
+                    *x += n * (-phi);
+                    let vn = v.dot(&n);
+                    if vn < 0.0 {
+                        *v -= n * vn;
+                        if let ContactSpec::Friction { coefficient } = b.contact {
+                            let vt = *v;
+                            let vtn = vt.norm();
+                            if vtn > 0.0 {
+                                *v -= vt * ((coefficient * -vn).min(vtn) / vtn);
+                            }
+                        } else if b.contact == ContactSpec::NoSlip {
+                            *v = SVector::zeros();
+                        }
+                    }
+                }
+                hit
+            })
+            .sum();
+        self.wall_contacts += hits;
+    }
+
     fn check(&self) -> Result<(), StepError> {
         let st = &self.store;
         let bad = (0..st.len())
@@ -1160,6 +1268,7 @@ impl<const D: usize> Solver<D> for Sph<D> {
                 Stage::Correct => self.correct(dt),
                 Stage::Verlet => self.verlet(dt),
                 Stage::SmoothStress => self.smooth_stress(),
+                Stage::WallContact => self.wall_contact(),
                 Stage::Check => self.check()?,
             }
             self.stage_seconds[k] += t0.elapsed().as_secs_f64();
@@ -1206,6 +1315,10 @@ impl<const D: usize> Solver<D> for Sph<D> {
         put("cell_size_m", serde_json::json!(self.kernel.h));
         put("wall_particles", serde_json::json!(self.n_wall));
         put(
+            "kinematic_wall_contacts",
+            serde_json::json!(self.wall_contacts),
+        );
+        put(
             "integrator",
             serde_json::json!(format!("{:?}", self.num.integrator)),
         );
@@ -1214,10 +1327,7 @@ impl<const D: usize> Solver<D> for Sph<D> {
             serde_json::json!(format!("{:?}", self.num.boundary)),
         );
         put("cfl", serde_json::json!(self.num.cfl));
-        put(
-            "artificial_viscosity",
-            serde_json::json!(self.num.artificial_viscosity),
-        );
+        put("artificial_viscosity", serde_json::json!(self.num.alpha()));
         put(
             "density_diffusion",
             serde_json::json!(format!(

@@ -68,11 +68,25 @@ pub fn update_eos_laws<const D: usize>(
         .reduce(|| 0.0, f64::max)
 }
 
+/// Kernel support `Σ_j V_j W_ij` (same material, self included) below which a full-stress
+/// particle counts as detached from its body: a flat free surface has ≈ 0.5, the particle alone
+/// ≈ 0.28 (Wendland, h = √2 dp in 2D), so 0.4 means "fewer neighbours than half a surface".
+pub const DETACHED_SUPPORT: f64 = 0.4;
+
 /// Update full-stress laws in the store's stress column and plastic state.
+///
+/// A detached particle (support below `DETACHED_SUPPORT`) is a free clod: its faces carry no
+/// traction, so its stress is zero. Without this its stress stays frozen at the value it had
+/// when it separated (its velocity gradient from one or two neighbours is meaningless), and the
+/// one-sided kernel sum next to a wall or the body turns that frozen stress into a repulsion that
+/// does work on every contact: in `granular-collapse-2d` front particles kept up to 240 kPa
+/// (30 × ρgH) at ρ/ρ0 ≈ 0.35 and one was shot out of the domain at 9 m/s.
+#[allow(clippy::too_many_arguments)]
 pub fn update_full_stress_laws<const D: usize>(
     laws: &[LawParams],
     material: &[u16],
     is_wall: &[bool],
+    support: &(dyn Fn(usize) -> f64 + Sync),
     lgrad: &[SMatrix<f64, D, D>],
     density: &[f64],
     dt: f64,
@@ -83,6 +97,10 @@ pub fn update_full_stress_laws<const D: usize>(
     let body = |i: usize, s: &mut Matrix3<f64>, st: &mut [f64]| {
         let lp = &laws[material[i] as usize];
         if is_wall[i] || lp.source != PressureSource::FullStress {
+            return;
+        }
+        if support(i) < DETACHED_SUPPORT {
+            *s = Matrix3::zeros();
             return;
         }
         let input = StressInput {
@@ -185,6 +203,89 @@ pub fn smooth_stress<const D: usize>(
             }
             if w > 0.0 {
                 *s = acc / w;
+            }
+        });
+}
+
+/// Compressive part of the in-plane block of `s` (positive principal stresses dropped).
+fn compressive_block<const D: usize>(s: &Matrix3<f64>) -> SMatrix<f64, D, D> {
+    // In-plane block embedded in 3×3 (2D: the zz row is zero, an eigenvalue 0 along z).
+    let mut m = Matrix3::zeros();
+    for a in 0..D {
+        for c in 0..D {
+            m[(a, c)] = s[(a, c)];
+        }
+    }
+    let eig = m.symmetric_eigen();
+    let d = Matrix3::from_diagonal(&eig.eigenvalues.map(|l| l.min(0.0)));
+    let full = eig.eigenvectors * d * eig.eigenvectors.transpose();
+    let mut b = SMatrix::<f64, D, D>::zeros();
+    for a in 0..D {
+        for c in 0..D {
+            b[(a, c)] = full[(a, c)];
+        }
+    }
+    b
+}
+
+/// Stresses (over ρ²) that full-stress particles and walls use in their pairs, `wc`:
+///
+/// * a moving full-stress particle: the compressive part of its own stress, σ_i⁻/ρ_i²;
+/// * a wall particle: the compressive part of the stress extrapolated from its moving
+///   full-stress neighbours, the tensor form of Adami, Hu & Adams (2012) eq. 27,
+///   σ_w = Σ_f σ_f W_wf / Σ_f W_wf − (Σ_f ρ_f g·(x_w − x_f) W_wf / Σ_f W_wf) I (tension
+///   positive), so a wall below the material carries the overburden of the layer between;
+/// * anything else: zero (EOS particles keep their scalar wall pressures).
+///
+/// Why a tensor: a full-stress particle next to a wall sums its own σ_i over its material
+/// neighbours and its wall neighbours. If the wall pairs carry only pressures, that sum does
+/// not cancel (σ_yy ≠ −p under K0 ≠ 1), the remainder pulls the particle into the wall, the
+/// wall compresses it, σ_yy grows faster than p and the particle sinks: the block of
+/// `incline-block-2d` drove its bottom row into the floor at σ_yy = 75 × ρgH within 0.007 s.
+/// With σ_i and σ_w in every pair the particle's own term cancels over a full support, as in
+/// the interior. Only compressive parts enter, so a wall never pulls the material.
+#[allow(clippy::too_many_arguments)]
+pub fn wall_pair_stress<const D: usize>(
+    kernel: &Kernel,
+    nl: &NeighbourList,
+    x: &[SVector<f64, D>],
+    density: &[f64],
+    is_wall: &[bool],
+    is_full_stress: &[bool],
+    gravity: &SVector<f64, D>,
+    periodic: &Option<Periodic>,
+    stress: &[Matrix3<f64>],
+    out: &mut Vec<SMatrix<f64, D, D>>,
+) {
+    out.resize(x.len(), SMatrix::zeros());
+    out.par_iter_mut()
+        .enumerate()
+        .with_min_len(512)
+        .for_each(|(i, wc)| {
+            *wc = SMatrix::zeros();
+            let rho2 = density[i] * density[i];
+            if is_full_stress[i] {
+                *wc = compressive_block::<D>(&stress[i]) / rho2;
+                return;
+            }
+            if !is_wall[i] {
+                return;
+            }
+            let (mut sw, mut ss, mut sg) = (0.0, Matrix3::zeros(), 0.0);
+            for &j in nl.of(i) {
+                let j = j as usize;
+                if !is_full_stress[j] {
+                    continue;
+                }
+                let r = crate::pass::delta(periodic, &x[i], &x[j]);
+                let w = kernel.w(r.norm());
+                sw += w;
+                ss += stress[j] * w;
+                sg += density[j] * gravity.dot(&r) * w;
+            }
+            if sw > 0.0 {
+                let s = ss / sw - Matrix3::identity() * (sg / sw);
+                *wc = compressive_block::<D>(&s) / rho2;
             }
         });
 }

@@ -95,3 +95,28 @@ fn sliding_block_stops_where_energy_balance_says() {
     );
     assert!(v.abs() < 0.01, "still moving at {v}");
 }
+
+/// The shipped `incline-block-2d` scene: the same incline (θ = 30°, μ = 0.3) with an
+/// elastoplastic Mohr–Coulomb block (E = 10 MPa, c = 100 kPa, so it stays elastic), i.e. the
+/// full-stress path with its wall-pair stresses. Same reference a = g (sin θ − μ cos θ) =
+/// 2.356 m/s² and the same 5 % tolerance; the block must stay out of the floor (its lowest
+/// particle starts dp/2 = 5 mm above the face; bound: above the face). Before the full-stress
+/// wall pairs carried the extrapolated stress tensor and the stress was smoothed every step,
+/// this block drove its bottom row into the floor and blew up before t = 0.08 s.
+#[test]
+fn elastoplastic_block_accelerates_at_g_sin_minus_mu_cos() {
+    let json = include_str!("../../../benchmarks/cases/incline-block-2d.json");
+    let scene = scene::<2>(json);
+    let mut s = solver(&scene);
+    let mut t = 0.0;
+    advance(&mut s, &mut t, 0.2);
+    let (_, v1, _) = centre(&s);
+    advance(&mut s, &mut t, 0.4);
+    let (_, v2, ymin) = centre(&s);
+    let a = (v2 - v1) / 0.2;
+    let th = 30f64.to_radians();
+    let a_ref = 9.81 * (th.sin() - 0.3 * th.cos());
+    println!("a = {a:.4} m/s², reference {a_ref:.4}, lowest particle y = {ymin:.4}");
+    assert!((a - a_ref).abs() < 0.05 * a_ref, "a = {a}");
+    assert!(ymin > 0.0, "block sank into the floor");
+}
