@@ -87,6 +87,10 @@ enum Cmd {
         /// Fewer factors and parameter values, shorter at-rest runs (under ~10 min on 2 cores).
         #[arg(long)]
         quick: bool,
+        /// Step count of the at-rest runs (default 2·10⁴ with --quick, 10⁵ without), e.g.
+        /// `--quick --rest-steps 100000` for the 10⁵-step at-rest check in a quick suite.
+        #[arg(long)]
+        rest_steps: Option<u64>,
         #[arg(long, default_value = concat!(env!("CARGO_MANIFEST_DIR"), "/results/stability"))]
         out: PathBuf,
         #[arg(long)]
@@ -183,12 +187,14 @@ fn main() -> Result<()> {
         }
         Cmd::Stability {
             quick,
+            rest_steps,
             out,
             landslide,
             benchmarks_dir,
         } => stability::run_suite(
             &stability::Settings {
                 quick,
+                rest_steps,
                 stability_dir: benchmarks_dir.join("stability"),
                 out,
             },

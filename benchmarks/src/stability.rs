@@ -338,6 +338,8 @@ pub struct Plan {
 
 pub struct Settings {
     pub quick: bool,
+    /// At-rest step count instead of the mode's default.
+    pub rest_steps: Option<u64>,
     pub stability_dir: PathBuf,
     pub out: PathBuf,
 }
@@ -379,7 +381,9 @@ impl Settings {
         }
     }
     fn rest_steps(&self) -> f64 {
-        if self.quick {
+        if let Some(n) = self.rest_steps {
+            n as f64
+        } else if self.quick {
             2.0e4
         } else {
             1.0e5
@@ -903,8 +907,11 @@ fn fmt_num(v: f64) -> String {
 pub fn markdown(outcomes: &[Outcome], set: &Settings, total_wall_s: f64) -> String {
     let mut md = String::new();
     let cmd = format!(
-        "cargo run --release -p landslide-benchmarks -- stability{}",
-        if set.quick { " --quick" } else { "" }
+        "cargo run --release -p landslide-benchmarks -- stability{}{}",
+        if set.quick { " --quick" } else { "" },
+        set.rest_steps
+            .map(|n| format!(" --rest-steps {n}"))
+            .unwrap_or_default()
     );
     md.push_str("# Numerical stability: where each method and law holds\n\n");
     md.push_str(&format!(
@@ -1389,6 +1396,7 @@ mod tests {
     fn settings(quick: bool) -> Settings {
         Settings {
             quick,
+            rest_steps: None,
             stability_dir: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("stability"),
             out: std::env::temp_dir(),
         }

@@ -33,7 +33,7 @@
 //!
 //! **Measured limits.** [`MEASURED_STABLE_CFL`] records the largest stable time-step
 //! factor found per method and law by the stability suite
-//! (`cargo run --release -p landslide-benchmarks -- stability --quick`, table in
+//! (`cargo run --release -p landslide-benchmarks -- stability --quick --rest-steps 100000`, table in
 //! `benchmarks/results/stability/stability.md`). A scene whose `numerics.<method>.cfl`
 //! exceeds the measured limit of one of its laws is run, with the warning of
 //! [`cfl_warnings`].
@@ -527,12 +527,13 @@ impl<const D: usize> Monitor<D> {
 /// SPH water and HBP: energy growth) or the sweep reached 1, the largest factor either
 /// method accepts. `0.0` would mean no factor down to 0.05 held.
 ///
-/// Margins of the default factors: SPH 0.2 is 4× below water's 0.8 and 4.5× below HBP's 0.9,
-/// equal to Mohr–Coulomb's 0.2 and above Drucker–Prager's 0.1 (SPH elastoplastic scenes should
-/// set a smaller factor; the warning says so); MPM 0.3 is 1.7× below water's 0.5 (where 0.3
-/// already gains 6 % energy at the wall impact, 0.5 gains 17 %). Measured with the solvers as
-/// of 2026-12-15 02:45 UTC (before the SPH wall fix of that day, the SPH elastoplastic laws
-/// failed at every factor down to 0.05).
+/// Margins of the default factors: SPH 0.2 is 4× below water's 0.8 and 4.5× below Bingham's
+/// and HBP's 0.9; MPM 0.3 is 1.7× below water's 0.5 (where 0.3 already gains 6 % energy at the
+/// wall impact, 0.5 gains 17 %). Measured with the solvers as of 2026-12-15 03:55 UTC, after
+/// that day's second SPH elastoplastic fix (wall pairs with the extrapolated stress tensor,
+/// constant volume, stress-free detached particles, α 0.1, smoothing every step), which took
+/// SPH Mohr–Coulomb from 0.2 to 1 and Drucker–Prager from 0.1 to 1; before the first fix of
+/// that day the SPH elastoplastic laws failed at every factor down to 0.05.
 pub const MEASURED_STABLE_CFL: &[(&str, &str, f64)] = &[
     ("mpm", "newtonian", 0.5),
     ("mpm", "bingham", 1.0),
@@ -541,11 +542,11 @@ pub const MEASURED_STABLE_CFL: &[(&str, &str, f64)] = &[
     ("mpm", "mohr_coulomb", 1.0),
     ("mpm", "drucker_prager", 1.0),
     ("sph", "newtonian", 0.8),
-    ("sph", "bingham", 1.0),
+    ("sph", "bingham", 0.9),
     ("sph", "herschel_bulkley", 0.9),
     ("sph", "coulomb_yield", 1.0),
-    ("sph", "mohr_coulomb", 0.2),
-    ("sph", "drucker_prager", 0.1),
+    ("sph", "mohr_coulomb", 1.0),
+    ("sph", "drucker_prager", 1.0),
 ];
 
 /// The measured limit for `method` and `law`, if the suite measured one.

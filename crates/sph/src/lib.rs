@@ -43,16 +43,25 @@
 //! force only, friction limited to μ × the normal traction. Dynamic boundaries (Crespo et
 //! al. 2007) are available as `boundary: "dynamic"`.
 //!
-//! Elastoplastic (full-stress) particles next to walls:
-//! * their pairs with wall particles use pressures only, `−(max(p_i, 0)/ρ_i² + p_w/ρ_w²)∇W`
-//!   with `p_i = −tr σ_i/3`: a wall pushes, it never pulls. With σ_i in these pairs the
-//!   one-sided wall sum acts as a jump from σ_i to the wall's `−p_w I`, and a particle under
-//!   tension was pulled *into* the wall (mediterranean-2d's toe particle crossed the seabed
-//!   and the run blew up at step 75);
+//! Elastoplastic (full-stress) particles, and next to walls:
+//! * their pairs with wall particles use `(σ_i⁻/ρ_i² + σ_w⁻/ρ_w²)·∇W`: the compressive part of
+//!   the particle's own stress and of the wall's stress, extrapolated as in Adami's eq. 27 in
+//!   tensor form, `σ_w = Σ_f σ_f W_wf/Σ_f W_wf − (Σ_f ρ_f g·x_wf W_wf/Σ_f W_wf) I`. The particle's
+//!   own term then cancels over a full support as in the interior and a wall never pulls.
+//!   Pressures only (`−(p_i + p_w)`) left σ_yy ≠ −p unbalanced: the block of `incline-block-2d`
+//!   was pulled into the floor; σ_i with tension pulled mediterranean-2d's toe into the seabed;
 //! * slip and friction walls enter the velocity gradient with the mirror ghost velocity of the
 //!   particle when it approaches them (`v_i − v_g = 2 min(v_i·n, 0) n`: impermeable, no wall
-//!   shear, no tension from a wall the material leaves); before, they were left out, so L
-//!   was one-sided next to the wall and inconsistent with the continuity equation.
+//!   shear, no tension from a wall the material leaves);
+//! * their volume stays m/ρ0 (no continuity update): the volumetric state is in the stress;
+//! * a particle whose same-material kernel support `Σ_j V_j W_ij` is below 0.4 (a flat free
+//!   surface has 0.5) has left the body and carries σ = 0 (a free clod);
+//! * the kernel correction B⁻¹ is applied only where det B ≥ 0.1 (`pass::MIN_CORRECTION_DET`);
+//! * a kinematic wall contact after each step puts a particle found behind a wall face back on
+//!   it and removes its velocity into the wall, friction-limited as in the MPM grid contact
+//!   (counted in the run report as `kinematic_wall_contacts`);
+//! * defaults for soil scenes: artificial viscosity α = 0.1 (Bui et al. 2008) and stress
+//!   smoothing every step.
 //!
 //! # Periodic direction
 //! `numerics.sph.periodic: {"axis": a, "min": .., "max": ..}` (default none) makes the scene

@@ -103,9 +103,15 @@ pub struct SphNumerics {
     /// step: with 20 the elastic block of `incline-block-2d` grew stress noise of 50 × ρgH
     /// and blew up at t = 0.07 s; with 1 it slides at the analytic acceleration; 0 disables).
     pub stress_smoothing_interval: usize,
-    /// Reorder the particles by cell every this many steps, for memory locality (default 1;
-    /// the cell list and neighbour lists are rebuilt every step regardless).
+    /// Reorder the particles by cell at every this many neighbour-list builds, for memory
+    /// locality (default 1: at every build).
     pub reorder_interval: usize,
+    /// Verlet skin of the neighbour lists, as a fraction of the kernel support 2h (default
+    /// 0.1; 0 rebuilds them every step). The lists hold every pair closer than 2h(1 + skin)
+    /// and are kept until two particles could have closed the skin: rebuilt when
+    /// 2 (max displacement since the build + the coming step's v dt + ½ a dt²) ≥ skin · 2h.
+    /// Pairs between 2h and the list radius add zero (the kernel vanishes there).
+    pub neighbour_skin: f64,
     /// Start EOS materials from hydrostatic density: p = ρ0 |g| (z_top − z), z_top half a
     /// spacing above the material's highest particle (default true, as DualSPHysics).
     pub hydrostatic_init: bool,
@@ -139,6 +145,7 @@ impl Default for SphNumerics {
             viscosity_cap_factor: 1.0,
             hydrostatic_init: true,
             reorder_interval: 1,
+            neighbour_skin: 0.1,
             periodic: None,
         }
     }
@@ -200,6 +207,9 @@ impl SphNumerics {
         }
         if parsed.verlet_reset_steps == 0 {
             return Err(err("verlet_reset_steps", "expected a positive integer"));
+        }
+        if !(parsed.neighbour_skin.is_finite() && (0.0..=1.0).contains(&parsed.neighbour_skin)) {
+            return Err(err("neighbour_skin", "expected a number in [0, 1]"));
         }
         if parsed.reorder_interval == 0 {
             return Err(err("reorder_interval", "expected a positive integer"));

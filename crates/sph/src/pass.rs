@@ -240,6 +240,7 @@ fn moving_particle<
     };
     let khi = inp.khyd[i];
     let diffuse = prm.delta > 0.0;
+    let support2 = prm.kernel.support() * prm.kernel.support();
     let mut div = 0.0;
     let mut diff = 0.0;
     let mut visc: f64 = 0.0;
@@ -263,6 +264,9 @@ fn moving_particle<
         let pj = &inp.pd[j];
         let dx = delta(&prm.periodic, &pi.x, &pj.x);
         let r2 = dx.norm_squared();
+        if r2 >= support2 {
+            continue; // a Verlet-skin pair outside the support: W = ∇W = 0
+        }
         let r = r2.sqrt();
         let f = prm.kernel.f_of::<S>(r);
         let gw = dx * f;

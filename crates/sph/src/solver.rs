@@ -47,7 +47,7 @@ pub enum Stage {
 impl Stage {
     fn name(self) -> &'static str {
         match self {
-            Stage::Bin => "bin particles (cell list, sort by cell, neighbour lists)",
+            Stage::Bin => "neighbour lists (skin check; when due: cell list, sort by cell, lists)",
             Stage::Pressure => "EOS pressure / stress inputs",
             Stage::ArtificialStress => "artificial stress (tensile instability)",
             Stage::Interact { grad: false } => "interactions (continuity, momentum)",
@@ -181,6 +181,9 @@ pub struct Sph<const D: usize> {
     boundaries: Vec<Boundary<D>>,
     /// Particle-steps on which `wall_contact` moved a particle back onto a wall face.
     wall_contacts: usize,
+    /// Positions at the last neighbour-list build, and the number of builds.
+    x_built: Vec<SVector<f64, D>>,
+    list_builds: usize,
 }
 
 impl<const D: usize> Sph<D> {
@@ -481,6 +484,8 @@ impl<const D: usize> Sph<D> {
             periodic,
             boundaries: scene.boundaries.clone(),
             wall_contacts: 0,
+            x_built: Vec::new(),
+            list_builds: 0,
         };
         for i in 0..n {
             sph.store.volume[i] = sph.store.mass[i] / sph.store.density[i];
@@ -491,7 +496,7 @@ impl<const D: usize> Sph<D> {
         }
         // First evaluation so that stable_dt() has data before the first step.
         let dt0 = sph.num.cfl * h / c_max;
-        sph.bin();
+        sph.bin(0.0);
         sph.pressure();
         if sph.flags.art {
             sph.artificial_stress();
@@ -593,10 +598,32 @@ impl<const D: usize> Sph<D> {
         &self.vgrad
     }
 
-    fn bin(&mut self) {
-        // Cells of h (half the support): 5×5 cells scanned in 2D, ≈ 2 candidates a neighbour.
-        let mut cl = CellList::build(&self.store.position, self.kernel.h);
-        if self.steps % self.num.reorder_interval == 0 {
+    /// Neighbour lists with a Verlet skin (`numerics.sph.neighbour_skin`): kept while no pair
+    /// can have come within the support unseen, else rebuilt (cell list, reorder by cell,
+    /// lists of radius 2h(1 + skin)).
+    fn bin(&mut self, dt: f64) {
+        let support = self.kernel.support();
+        let skin = self.num.neighbour_skin * support;
+        let st = &self.store;
+        if skin > 0.0 && self.x_built.len() == st.len() {
+            let periodic = self.periodic;
+            let (d2, v2) = st
+                .position
+                .par_iter()
+                .zip(self.x_built.par_iter())
+                .zip(st.velocity.par_iter())
+                .with_min_len(4096)
+                .map(|((x, x0), v)| (delta(&periodic, x, x0).norm_squared(), v.norm_squared()))
+                .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
+            let coming = v2.sqrt() * dt + 0.5 * self.max_acc * dt * dt;
+            if 2.0 * (d2.sqrt() + coming) < skin {
+                return;
+            }
+        }
+        let radius = support + skin;
+        // Cells of half the list radius: 5×5 cells scanned in 2D, ≈ 2 candidates a neighbour.
+        let mut cl = CellList::build(&self.store.position, 0.5 * radius);
+        if self.list_builds % self.num.reorder_interval == 0 {
             let order = cl.order().to_vec();
             self.store.permute(&order);
             permute(&mut self.full, &order);
@@ -608,9 +635,11 @@ impl<const D: usize> Sph<D> {
             cl.mark_permuted();
         }
         self.nl = match &self.periodic {
-            None => cl.neighbour_list(self.kernel.support()),
-            Some(p) => cl.neighbour_list_periodic(self.kernel.support(), p),
+            None => cl.neighbour_list(radius),
+            Some(p) => cl.neighbour_list_periodic(radius, p),
         };
+        self.x_built.clone_from(&self.store.position);
+        self.list_builds += 1;
     }
 
     /// Adami et al. (2012) eq. 27 for walls at rest: pressure extrapolated from the moving
@@ -1259,7 +1288,7 @@ impl<const D: usize> Solver<D> for Sph<D> {
         for k in 0..self.plan.len() {
             let t0 = std::time::Instant::now();
             match self.plan[k] {
-                Stage::Bin => self.bin(),
+                Stage::Bin => self.bin(dt),
                 Stage::Pressure => self.pressure(),
                 Stage::ArtificialStress => self.artificial_stress(),
                 Stage::Interact { grad } => self.interact(grad, dt),
@@ -1314,6 +1343,7 @@ impl<const D: usize> Solver<D> for Sph<D> {
         put("height_scale_m", serde_json::json!(self.height_scale));
         put("cell_size_m", serde_json::json!(self.kernel.h));
         put("wall_particles", serde_json::json!(self.n_wall));
+        put("neighbour_list_builds", serde_json::json!(self.list_builds));
         put(
             "kinematic_wall_contacts",
             serde_json::json!(self.wall_contacts),
