@@ -413,6 +413,33 @@ impl NeighbourList {
         self.parts.iter().map(|p| p.indices.len()).sum()
     }
 
+    /// Drop every pair `(i, j)` for which `keep(i, j)` is false, in place, keeping the order of
+    /// the others (e.g. wall–wall pairs a method never evaluates).
+    pub fn retain(&mut self, keep: impl Fn(usize, usize) -> bool + Sync) {
+        self.parts.par_iter_mut().enumerate().for_each(|(c, p)| {
+            let base = c * Self::CHUNK;
+            let n = p.offsets.len().saturating_sub(1);
+            let (mut w, mut start) = (0usize, 0usize);
+            for l in 0..n {
+                // offsets[l + 1] is still the old end of particle l; offsets[l] is rewritten.
+                let end = p.offsets[l + 1] as usize;
+                p.offsets[l] = w as u32;
+                for k in start..end {
+                    let j = p.indices[k];
+                    if keep(base + l, j as usize) {
+                        p.indices[w] = j;
+                        w += 1;
+                    }
+                }
+                start = end;
+            }
+            if n > 0 {
+                p.offsets[n] = w as u32;
+            }
+            p.indices.truncate(w);
+        });
+    }
+
     /// Heap bytes held.
     pub fn heap_bytes(&self) -> usize {
         self.parts
@@ -523,6 +550,31 @@ mod tests {
             .collect();
         v.sort();
         v
+    }
+
+    #[test]
+    fn retain_keeps_exactly_the_selected_pairs_in_order() {
+        // 3000 points (three chunks of 1024) in a unit square; keep pairs with i + j even.
+        let mut seed = 7u64;
+        let pts: Vec<SVector<f64, 2>> = (0..3000)
+            .map(|_| SVector::<f64, 2>::new(rng(&mut seed), rng(&mut seed)))
+            .collect();
+        let nl = CellList::build(&pts, 0.03).neighbour_list(0.03);
+        let mut kept = nl.clone();
+        kept.retain(|i, j| (i + j).is_multiple_of(2));
+        let mut total = 0;
+        for i in 0..pts.len() {
+            let want: Vec<u32> = nl
+                .of(i)
+                .iter()
+                .copied()
+                .filter(|&j| (i + j as usize).is_multiple_of(2))
+                .collect();
+            assert_eq!(kept.of(i), &want[..], "particle {i}");
+            total += want.len();
+        }
+        assert_eq!(kept.total_pairs(), total);
+        assert!(total < nl.total_pairs());
     }
 
     /// Check both flows (caller keeps its order / caller permutes) against brute force.

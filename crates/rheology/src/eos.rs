@@ -43,7 +43,15 @@ impl Eos {
         match *self {
             Eos::Tait { gamma, .. } => {
                 let b = c0 * c0 * rho0 / gamma;
-                b * ((rho / rho0).powf(gamma) - 1.0)
+                let x = rho / rho0;
+                // Integer exponents (the usual γ = 7) by multiplication: powf costs several
+                // times a whole SPH particle update of the pressure stage.
+                let xg = if gamma.fract() == 0.0 && gamma.abs() <= 32.0 {
+                    x.powi(gamma as i32)
+                } else {
+                    x.powf(gamma)
+                };
+                b * (xg - 1.0)
             }
             Eos::Linear { .. } => c0 * c0 * (rho - rho0),
         }

@@ -81,6 +81,9 @@ impl MatParams {
     fn density_at(&self, p: f64) -> f64 {
         match self.eos {
             Eos::Tait { gamma, .. } => {
+                if p == 0.0 {
+                    return self.rho0; // most wall particles: dry or unloaded
+                }
                 let b = self.c0 * self.c0 * self.rho0 / gamma;
                 self.rho0 * (p / b + 1.0).max(1e-6).powf(1.0 / gamma)
             }
@@ -117,6 +120,8 @@ struct Work<const D: usize> {
     /// Full-stress moving particle, and the stresses of full-stress–wall pairs (`flags.full`).
     fs: Vec<bool>,
     wc: Vec<SMatrix<f64, D, D>>,
+    /// (p, ρ, dry) of every particle from the Adami extrapolation (reused buffer).
+    wall_state: Vec<(f64, f64, bool)>,
 }
 
 impl<const D: usize> Default for Work<D> {
@@ -129,6 +134,7 @@ impl<const D: usize> Default for Work<D> {
             khyd: Vec::new(),
             fs: Vec::new(),
             wc: Vec::new(),
+            wall_state: Vec::new(),
         }
     }
 }
@@ -638,6 +644,12 @@ impl<const D: usize> Sph<D> {
             None => cl.neighbour_list(radius),
             Some(p) => cl.neighbour_list_periodic(radius, p),
         };
+        // Wall particles only ever sum over moving neighbours (Adami extrapolation, ghost
+        // velocities, continuity of dynamic walls): wall–wall pairs are dropped once per build
+        // instead of skipped at every stage of every step.
+        let phase = &self.store.phase;
+        self.nl
+            .retain(|i, j| phase[i] != Phase::Boundary || phase[j] != Phase::Boundary);
         self.x_built.clone_from(&self.store.position);
         self.list_builds += 1;
     }
@@ -668,7 +680,8 @@ impl<const D: usize> Sph<D> {
             });
         let nl = &self.nl;
         let (pres, dens) = (&st.pressure, &st.density);
-        let walls: Vec<(f64, f64, bool)> = (0..st.len())
+        let mut walls = std::mem::take(&mut self.work.wall_state);
+        (0..st.len())
             .into_par_iter()
             .with_min_len(1024)
             .map(|i| {
@@ -700,12 +713,17 @@ impl<const D: usize> Sph<D> {
                 let p = (p_f + p_g).max(0.0);
                 (p, mats[wall_mat].density_at(p), dry)
             })
-            .collect();
-        for (i, (p, r, d)) in walls.into_iter().enumerate() {
-            st.pressure[i] = p;
-            st.density[i] = r;
-            self.dry[i] = d;
-        }
+            .collect_into_vec(&mut walls);
+        (
+            st.pressure.par_iter_mut(),
+            st.density.par_iter_mut(),
+            self.dry.par_iter_mut(),
+            walls.par_iter(),
+        )
+            .into_par_iter()
+            .with_min_len(4096)
+            .for_each(|(p, r, d, w)| (*p, *r, *d) = *w);
+        self.work.wall_state = walls;
     }
 
     fn pressure(&mut self) {
@@ -739,7 +757,8 @@ impl<const D: usize> Sph<D> {
                 let mi = if wall { wall_mat } else { material[i] as usize };
                 let mp = &mats[mi];
                 let rho = density[i];
-                if !(adami && wall) {
+                // With Adami walls `wall_pressure_adami` has just set every pressure.
+                if !adami {
                     *p = if mp.full_stress {
                         stress.map_or(0.0, |s| -s[i].trace() / 3.0)
                     } else {
@@ -1181,6 +1200,26 @@ impl<const D: usize> Sph<D> {
 
     fn check(&self) -> Result<(), StepError> {
         let st = &self.store;
+        // x·0 is 0 for finite x and NaN for NaN or ±inf, so one vectorisable sum over the
+        // columns is NaN exactly when a value is not finite; only then look for the particle.
+        let probe: f64 = st
+            .position
+            .par_chunks(4096)
+            .zip(st.velocity.par_chunks(4096))
+            .zip(st.density.par_chunks(4096))
+            .map(|((x, v), r)| {
+                let mut acc = 0.0;
+                for k in 0..x.len() {
+                    acc += (x[k].sum() + v[k].sum() + r[k]) * 0.0;
+                    // ρ ≤ 0 is as bad as NaN: √(1/ρ) is then inf or NaN.
+                    acc += (1.0 / r[k]).sqrt() * 0.0;
+                }
+                acc
+            })
+            .sum();
+        if probe == 0.0 {
+            return Ok(());
+        }
         let bad = (0..st.len())
             .into_par_iter()
             .with_min_len(4096)
