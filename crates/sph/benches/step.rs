@@ -86,6 +86,9 @@ fn bench(c: &mut Criterion) {
         let json = with_numerics(DAM_BREAK_2D, 0.01, integ);
         run_case::<2>(c, &format!("dam-break-2d/dp0.01/{integ}"), &json);
     }
+    // The second resolution (≈ 82k fluid particles), Verlet as DualSPHysics.
+    let json = with_numerics(DAM_BREAK_2D, 0.005, "verlet");
+    run_case::<2>(c, "dam-break-2d/dp0.005/verlet", &json);
     let json = with_numerics(DAM_BREAK_3D, 0.02, "verlet");
     run_case::<3>(c, "dam-break-3d/dp0.02/verlet", &json);
 }
