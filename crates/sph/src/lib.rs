@@ -56,7 +56,9 @@
 //! * their volume stays m/ρ0 (no continuity update): the volumetric state is in the stress;
 //! * a particle whose same-material kernel support `Σ_j V_j W_ij` is below 0.4 (a flat free
 //!   surface has 0.5) has left the body and carries σ = 0 (a free clod);
-//! * the kernel correction B⁻¹ is applied only where det B ≥ 0.1 (`pass::MIN_CORRECTION_DET`);
+//! * their kernel correction B⁻¹ is applied only where det B ≥ 0.5 (`pass::MIN_CORRECTION_DET`;
+//!   free-surface particles get the uncorrected gradient, conjugate to the force sum; EOS laws
+//!   keep the correction down to det B = 1e-3);
 //! * a kinematic wall contact after each step puts a particle found behind a wall face back on
 //!   it and removes its velocity into the wall, friction-limited as in the MPM grid contact
 //!   (counted in the run report as `kinematic_wall_contacts`);

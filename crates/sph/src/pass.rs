@@ -381,7 +381,14 @@ fn moving_particle<
     }
     if GRAD {
         *lgrad = if prm.kernel_correction {
-            a_m * inverse_or_identity(&b_m)
+            // Full-stress particles: the energy-consistency bound; EOS laws only need B to be
+            // invertible (their stress is a rate law, nothing accumulates).
+            let min_det = if fsi {
+                MIN_CORRECTION_DET
+            } else {
+                EOS_MIN_CORRECTION_DET
+            };
+            a_m * inverse_or_identity(&b_m, min_det)
         } else {
             a_m
         };
@@ -404,22 +411,34 @@ fn moving_particle<
     }
 }
 
-/// Smallest det B for which the kernel correction is applied. B ≈ I inside a body, det B ≈ 0.25
-/// on a flat free surface and ≈ 0.06 at a right-angled corner (2D); below this bound the
-/// particle has a handful of neighbours on one side and B⁻¹ would amplify their velocity
-/// differences (up to 1000× with the former bound 1e-3): a detached particle of
-/// mediterranean-2d rejoining the mass took a stress of −250 kPa in a few steps and was thrown
-/// back up the slope at 42 m/s. Such particles get the uncorrected gradient.
-pub const MIN_CORRECTION_DET: f64 = 0.1;
+/// Smallest det B for which the kernel correction of EOS (viscous, viscoplastic) laws is
+/// applied: B only has to be invertible. Their stress is a rate law, nothing accumulates, and
+/// the corrected shear rate at the free surface matters: with 0.5 here too the thin Bingham slab
+/// of aso-lab-2d (2–4 particles deep) ran out 39.6 / 59.3 m at dp 3 / 1.5 instead of 83.2 / 67.2 m.
+pub const EOS_MIN_CORRECTION_DET: f64 = 1e-3;
 
-/// Inverse of a 2×2 or 3×3 matrix; identity when its determinant is below
-/// `MIN_CORRECTION_DET` (few neighbours, all on one side), which falls back to the uncorrected
-/// gradient.
-pub fn inverse_or_identity<const D: usize>(m: &SMatrix<f64, D, D>) -> SMatrix<f64, D, D> {
+/// Smallest det B for which the kernel correction of full-stress (elastoplastic) particles is
+/// applied. B ≈ I inside a body, det B ≈ 0.25
+/// on a flat free surface and ≈ 0.06 at a right-angled corner (2D). Near a surface B⁻¹ amplifies
+/// the velocity differences of the few neighbours on one side (up to 1000× with the former
+/// bound 1e-3), and the corrected L is no longer the rate conjugate to the symmetric force sum,
+/// so stress work is not balanced by kinetic energy there: a detached particle of
+/// mediterranean-2d re-joining the mass took −250 kPa within a few steps and was thrown back up
+/// the slope at 42 m/s. Surface particles therefore get the uncorrected (conjugate) gradient.
+/// Measured on mediterranean-2d (SPH, dp 5, with the other elastoplastic fixes of this crate):
+/// bound 0.1 → blow-up at t = 24 s, 0.5 → at 41 s.
+pub const MIN_CORRECTION_DET: f64 = 0.5;
+
+/// Inverse of a 2×2 or 3×3 matrix; identity when its determinant is below `min_det` (few
+/// neighbours, all on one side), which falls back to the uncorrected gradient.
+pub fn inverse_or_identity<const D: usize>(
+    m: &SMatrix<f64, D, D>,
+    min_det: f64,
+) -> SMatrix<f64, D, D> {
     let mut inv = SMatrix::<f64, D, D>::identity();
     if D == 2 {
         let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-        if det.abs() > MIN_CORRECTION_DET {
+        if det.abs() > min_det {
             inv[(0, 0)] = m[(1, 1)] / det;
             inv[(1, 1)] = m[(0, 0)] / det;
             inv[(0, 1)] = -m[(0, 1)] / det;
@@ -431,7 +450,7 @@ pub fn inverse_or_identity<const D: usize>(m: &SMatrix<f64, D, D>) -> SMatrix<f6
         let c01 = c(1, 2) * c(2, 0) - c(1, 0) * c(2, 2);
         let c02 = c(1, 0) * c(2, 1) - c(1, 1) * c(2, 0);
         let det = c(0, 0) * c00 + c(0, 1) * c01 + c(0, 2) * c02;
-        if det.abs() > MIN_CORRECTION_DET {
+        if det.abs() > min_det {
             let id = 1.0 / det;
             inv[(0, 0)] = c00 * id;
             inv[(1, 0)] = c01 * id;
@@ -455,11 +474,14 @@ mod tests {
     #[test]
     fn inverse_matches_nalgebra() {
         let m2 = Matrix2::new(1.2, 0.3, -0.1, 0.9);
-        let i2 = inverse_or_identity(&m2);
+        let i2 = inverse_or_identity(&m2, EOS_MIN_CORRECTION_DET);
         assert!((i2 * m2 - Matrix2::identity()).norm() < 1e-14);
         let m3 = Matrix3::new(1.1, 0.2, 0.0, -0.3, 0.8, 0.1, 0.05, 0.0, 1.3);
-        let i3 = inverse_or_identity(&m3);
+        let i3 = inverse_or_identity(&m3, EOS_MIN_CORRECTION_DET);
         assert!((i3 * m3 - Matrix3::identity()).norm() < 1e-14);
-        assert_eq!(inverse_or_identity(&Matrix2::zeros()), Matrix2::identity());
+        assert_eq!(
+            inverse_or_identity(&Matrix2::zeros(), EOS_MIN_CORRECTION_DET),
+            Matrix2::identity()
+        );
     }
 }
