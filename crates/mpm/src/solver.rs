@@ -436,6 +436,8 @@ impl<const D: usize> Mpm<D> {
             + self.grid.heap_bytes()
     }
 
+    /// The stage methods are `#[inline(never)]`: one symbol per stage, so callgrind's inclusive
+    /// counts read per stage (one call per step, so the call costs nothing measurable).
     fn run_stage(&mut self, stage: Stage, dt: f64) -> Result<(), StepError> {
         match stage {
             Stage::Reorder => {
@@ -463,6 +465,7 @@ impl<const D: usize> Mpm<D> {
 
     /// Sort the store by grid cell (axis 0 slowest), stable, so the scatter and gathers walk
     /// memory in grid order.
+    #[inline(never)]
     fn reorder(&mut self) {
         let inv = self.inv_dx;
         let keys: Vec<[i64; D]> = self
@@ -478,6 +481,7 @@ impl<const D: usize> Mpm<D> {
         }
     }
 
+    #[inline(never)]
     fn build_stencils(&mut self) {
         let (min, max) = self
             .store
@@ -511,6 +515,7 @@ impl<const D: usize> Mpm<D> {
         self.slabs.build(&self.stencils, &self.grid.layout);
     }
 
+    #[inline(never)]
     fn p2g(&mut self) {
         let inv = self.inv_dx;
         let dx = self.dx;
@@ -524,20 +529,40 @@ impl<const D: usize> Mpm<D> {
             let v = st.velocity[p];
             let xi = st.position[p] * inv;
             let a: SMatrix<f64, D, D> = stress_block::<D>(&stress[p]) * (-st.volume[p]);
-            let c = affine.map(|c| c[p]);
-            stencils[p].for_each(&layout, row_offset, inv, &xi, |k, w, g, d| {
-                let node = &mut chunk[k];
-                let wm = w * m;
-                node.mass += wm;
-                match c {
-                    Some(c) => node.momentum += (v + c * d * dx) * wm,
-                    None => node.momentum += v * wm,
-                }
-                node.force += a * g;
-            });
+            // One loop per transfer, not a match per node: the APIC-free loop then has no
+            // offset `d` to compute and no branch.
+            match affine.map(|c| c[p]) {
+                Some(c) => stencils[p].for_each_mut(
+                    chunk,
+                    &layout,
+                    row_offset,
+                    inv,
+                    &xi,
+                    |node, w, g, d| {
+                        let wm = w * m;
+                        node.mass += wm;
+                        node.momentum += (v + c * d * dx) * wm;
+                        node.force += a * g;
+                    },
+                ),
+                None => stencils[p].for_each_mut(
+                    chunk,
+                    &layout,
+                    row_offset,
+                    inv,
+                    &xi,
+                    |node, w, g, _| {
+                        let wm = w * m;
+                        node.mass += wm;
+                        node.momentum += v * wm;
+                        node.force += a * g;
+                    },
+                ),
+            }
         });
     }
 
+    #[inline(never)]
     fn nodal_velocity(&mut self) {
         let (g, cut) = (self.gravity, self.mass_cut);
         self.grid.nodes.par_iter_mut().for_each(|n| {
@@ -550,6 +575,7 @@ impl<const D: usize> Mpm<D> {
         });
     }
 
+    #[inline(never)]
     fn damping(&mut self) {
         let alpha = self.num.damping;
         self.grid.nodes.par_iter_mut().for_each(|n| {
@@ -564,6 +590,7 @@ impl<const D: usize> Mpm<D> {
         });
     }
 
+    #[inline(never)]
     fn integrate(&mut self, dt: f64) {
         self.grid.nodes.par_iter_mut().for_each(|n| {
             if n.mass > 0.0 {
@@ -638,6 +665,7 @@ impl<const D: usize> Mpm<D> {
     /// it, a no-slip node's increment is `−p_i/m_i` every step, and FLIP's fixed point
     /// forces the particles around it to a zero mass-weighted mean velocity (measured: the
     /// wall row of a Bingham channel ran backwards, −0.064 m/s against +0.072; README).
+    #[inline(never)]
     fn interpolated_contact(&mut self) {
         self.build_contact_cache();
         for r in 0..self.contact_nodes.len() {
@@ -650,6 +678,7 @@ impl<const D: usize> Mpm<D> {
     }
 
     /// Contact on the updated nodal velocities; remembers which nodes stick.
+    #[inline(never)]
     fn grid_contact(&mut self) {
         for r in 0..self.contact_nodes.len() {
             let k = self.contact_nodes[r] as usize;
@@ -665,6 +694,7 @@ impl<const D: usize> Mpm<D> {
     /// was decided there from the approach velocity, and re-deciding it from the remapped
     /// velocity (whose normal part that contact already removed) would allow almost no
     /// friction and let a stuck node slip.
+    #[inline(never)]
     fn remap_contact(&mut self) {
         for r in 0..self.contact_nodes.len() {
             let k = self.contact_nodes[r] as usize;
@@ -680,6 +710,7 @@ impl<const D: usize> Mpm<D> {
         }
     }
 
+    #[inline(never)]
     fn g2p(&mut self) {
         let inv = self.inv_dx;
         let grid = &self.grid;
@@ -699,11 +730,16 @@ impl<const D: usize> Mpm<D> {
                         let xi = pos[p] * inv;
                         let mut vg = SVector::<f64, D>::zeros();
                         let mut dv = SVector::<f64, D>::zeros();
-                        stencils[p].for_each(&grid.layout, 0, inv, &xi, |k, w, _g, _d| {
-                            let node = &grid.nodes[k];
-                            vg += node.velocity * w;
-                            dv += (node.velocity - node.velocity_old) * w;
-                        });
+                        stencils[p].for_each_ref(
+                            &grid.nodes,
+                            &grid.layout,
+                            inv,
+                            &xi,
+                            |node, w, _g, _d| {
+                                vg += node.velocity * w;
+                                dv += (node.velocity - node.velocity_old) * w;
+                            },
+                        );
                         *v = (*v + dv) * theta + vg * (1.0 - theta);
                         *vm = vg;
                     });
@@ -723,15 +759,21 @@ impl<const D: usize> Mpm<D> {
                         let xi = pos[p] * inv;
                         let mut vg = SVector::<f64, D>::zeros();
                         let mut cm = SMatrix::<f64, D, D>::zeros();
-                        stencils[p].for_each(&grid.layout, 0, inv, &xi, |k, w, g, d| {
-                            let vel = grid.nodes[k].velocity;
-                            vg += vel * w;
-                            if quadratic {
-                                cm += vel * d.transpose() * (4.0 * w * inv);
-                            } else {
-                                cm += vel * g.transpose();
-                            }
-                        });
+                        stencils[p].for_each_ref(
+                            &grid.nodes,
+                            &grid.layout,
+                            inv,
+                            &xi,
+                            |node, w, g, d| {
+                                let vel = node.velocity;
+                                vg += vel * w;
+                                if quadratic {
+                                    cm += vel * d.transpose() * (4.0 * w * inv);
+                                } else {
+                                    cm += vel * g.transpose();
+                                }
+                            },
+                        );
                         *v = vg;
                         *vm = vg;
                         *c = cm;
@@ -741,6 +783,7 @@ impl<const D: usize> Mpm<D> {
     }
 
     /// MUSL: nodal momentum from the updated particle velocities, v_i = p_i/m_i.
+    #[inline(never)]
     fn remap(&mut self) {
         self.grid
             .nodes
@@ -756,14 +799,25 @@ impl<const D: usize> Mpm<D> {
             let m = st.mass[p];
             let v = st.velocity[p];
             let xi = st.position[p] * inv;
-            let c = affine.map(|c| c[p]);
-            stencils[p].for_each(&layout, row_offset, inv, &xi, |k, w, _g, d| {
-                let node = &mut chunk[k];
-                match c {
-                    Some(c) => node.momentum += (v + c * d * dx) * (w * m),
-                    None => node.momentum += v * (w * m),
-                }
-            });
+            // One loop per transfer (see `p2g`).
+            match affine.map(|c| c[p]) {
+                Some(c) => stencils[p].for_each_mut(
+                    chunk,
+                    &layout,
+                    row_offset,
+                    inv,
+                    &xi,
+                    |node, w, _, d| node.momentum += (v + c * d * dx) * (w * m),
+                ),
+                None => stencils[p].for_each_mut(
+                    chunk,
+                    &layout,
+                    row_offset,
+                    inv,
+                    &xi,
+                    |node, w, _, _| node.momentum += v * (w * m),
+                ),
+            }
         });
         self.grid.nodes.par_iter_mut().for_each(|n| {
             if n.mass > 0.0 {
@@ -776,6 +830,7 @@ impl<const D: usize> Mpm<D> {
     /// velocities (remapped under MUSL), `J ← J det(I + dt L)` (kept as V = V0 J), ρ = m/V,
     /// then the law's stress update. The gradient is taken here, not in a pass of its own,
     /// so no per-point L is stored.
+    #[inline(never)]
     fn constitutive(&mut self, dt: f64) {
         if self.smooth {
             self.smoothed_pressure(dt);
@@ -849,6 +904,7 @@ impl<const D: usize> Mpm<D> {
     /// strain smoothing of Anura3D (paper 002's code). The cell is the grid cell, not the dual
     /// cell of the nearest node, whose mean misses the node-checkerboard (hourglass) mode.
     /// Sums run serially in point order, so results are thread-count independent.
+    #[inline(never)]
     fn smoothed_pressure(&mut self, dt: f64) {
         let (inv, grid, stencils) = (self.inv_dx, &self.grid, &self.stencils);
         let models = &self.models;
@@ -924,6 +980,7 @@ impl<const D: usize> Mpm<D> {
         self.cell_sum = sums;
     }
 
+    #[inline(never)]
     fn move_points(&mut self, dt: f64) {
         self.store
             .position
@@ -934,6 +991,7 @@ impl<const D: usize> Mpm<D> {
 
     /// Points that ended a step slightly behind a boundary (less than the penetration
     /// tolerance) are put back on the surface and lose their inward normal velocity.
+    #[inline(never)]
     fn project(&mut self) -> Result<(), StepError> {
         let Some(contact) = &self.contact else {
             return Ok(());
@@ -986,17 +1044,22 @@ impl<const D: usize> Mpm<D> {
     /// First offending point (lowest index, so the report is thread-count independent).
     /// A cheap pass first (a NaN or ∞ in any component makes the sum of the components
     /// non-finite); the detailed search runs only when it finds something.
+    #[inline(never)]
     fn check(&self) -> Result<(), StepError> {
         let st = &self.store;
         let domain = &self.domain;
-        let stress = st.stress.as_deref();
-        let suspect = (0..st.len()).into_par_iter().any(|p| {
-            let mut sum = st.position[p].sum() + st.velocity[p].sum();
-            if let Some(s) = stress {
-                sum += s[p].sum();
-            }
-            !(sum.is_finite() && st.volume[p] > 0.0 && domain.contains(&st.position[p]))
-        });
+        let stress = st.stress.as_deref().expect("allocated in new");
+        // Zipped columns rather than indexing each by point: no bounds check per column.
+        let suspect = st
+            .position
+            .par_iter()
+            .zip(&st.velocity)
+            .zip(&st.volume)
+            .zip(stress)
+            .any(|(((x, v), vol), s)| {
+                let sum = x.sum() + v.sum() + s.sum();
+                !(sum.is_finite() && *vol > 0.0 && domain.contains(x))
+            });
         if !suspect {
             return Ok(());
         }

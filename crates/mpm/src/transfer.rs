@@ -40,7 +40,120 @@ pub const fn stencil_len(d: usize) -> usize {
     n
 }
 
+/// The loops of the `Stencil::for_each*` visitors: `$row` (given the linear index `$start` of
+/// a run of three last-axis nodes) is evaluated once per run, then `$body` once per node
+/// with the run, its start, the last-axis offset `j ∈ 0..3`, N, ∇N and `x_i − x_p` (grid
+/// units). Node order: axis 0 slowest, the last axis fastest. A macro, not a function taking
+/// closures, because a closure cannot hand out borrows of a slice it captures (`$row`).
+macro_rules! stencil_rows {
+    ($st:expr, $grid:expr, $row_offset:expr, $inv_dx:expr, $xi:expr,
+     |$start:ident| $row:expr, |$r:ident, $s:ident, $j:ident, $w:ident, $g:ident, $d:ident| $body:expr) => {{
+        let (st, grid, inv_dx, xi) = ($st, $grid, $inv_dx, $xi);
+        let mut origin = 0usize;
+        let mut d0 = [0.0; D];
+        for a in 0..D {
+            origin += (st.axes[a].base - grid.lo[a]) as usize * grid.stride[a];
+            d0[a] = st.axes[a].base as f64 - xi[a];
+        }
+        origin -= $row_offset * grid.stride[0];
+        let ax = &st.axes;
+        // The last axis is contiguous (see `Grid::cover`), which the runs of three rely on.
+        debug_assert_eq!(grid.stride[D - 1], 1);
+        // Explicit loops for the dimensions a scene can have (D is a constant, so only one arm
+        // is compiled per instance).
+        match D {
+            2 => {
+                let s0 = grid.stride[0];
+                for i in 0..3 {
+                    let (w0, g0) = (ax[0].w[i], ax[0].dw[i] * inv_dx);
+                    let $start = origin + i * s0;
+                    #[allow(unused_variables)]
+                    let $r = $row;
+                    for j in 0..3 {
+                        let (w1, g1) = (ax[1].w[j], ax[1].dw[j] * inv_dx);
+                        let mut g = SVector::<f64, D>::zeros();
+                        g[0] = g0 * w1;
+                        g[1] = w0 * g1;
+                        let mut d = SVector::<f64, D>::zeros();
+                        d[0] = d0[0] + i as f64;
+                        d[1] = d0[1] + j as f64;
+                        #[allow(unused_variables)]
+                        let ($s, $j, $w, $g, $d) = ($start, j, w0 * w1, g, d);
+                        $body;
+                    }
+                }
+            }
+            3 => {
+                let (s0, s1) = (grid.stride[0], grid.stride[1]);
+                for i in 0..3 {
+                    let (w0, g0) = (ax[0].w[i], ax[0].dw[i] * inv_dx);
+                    for j in 0..3 {
+                        let (w1, g1) = (ax[1].w[j], ax[1].dw[j] * inv_dx);
+                        let w01 = w0 * w1;
+                        let $start = origin + i * s0 + j * s1;
+                        #[allow(unused_variables)]
+                        let $r = $row;
+                        for k in 0..3 {
+                            let (w2, g2) = (ax[2].w[k], ax[2].dw[k] * inv_dx);
+                            let mut g = SVector::<f64, D>::zeros();
+                            g[0] = g0 * w1 * w2;
+                            g[1] = w0 * g1 * w2;
+                            g[2] = w01 * g2;
+                            let mut d = SVector::<f64, D>::zeros();
+                            d[0] = d0[0] + i as f64;
+                            d[1] = d0[1] + j as f64;
+                            d[2] = d0[2] + k as f64;
+                            #[allow(unused_variables)]
+                            let ($s, $j, $w, $g, $d) = ($start, k, w01 * w2, g, d);
+                            $body;
+                        }
+                    }
+                }
+            }
+            _ => {
+                // D = 1 (and any other): runs of three along the only / last axis as well.
+                for run in 0..stencil_len(D) / 3 {
+                    let mut r = run;
+                    let mut base = origin;
+                    let mut o = [0usize; D];
+                    for a in (0..D - 1).rev() {
+                        o[a] = r % 3;
+                        r /= 3;
+                        base += o[a] * grid.stride[a];
+                    }
+                    let $start = base;
+                    #[allow(unused_variables)]
+                    let $r = $row;
+                    for j in 0..3 {
+                        o[D - 1] = j;
+                        let mut w = 1.0;
+                        for a in 0..D {
+                            w *= ax[a].w[o[a]];
+                        }
+                        let mut g = SVector::<f64, D>::zeros();
+                        let mut d = SVector::<f64, D>::zeros();
+                        for a in 0..D {
+                            let mut ga = ax[a].dw[o[a]] * inv_dx;
+                            for b in 0..D {
+                                if b != a {
+                                    ga *= ax[b].w[o[b]];
+                                }
+                            }
+                            g[a] = ga;
+                            d[a] = d0[a] + o[a] as f64;
+                        }
+                        #[allow(unused_variables)]
+                        let ($s, $j, $w, $g, $d) = ($start, j, w, g, d);
+                        $body;
+                    }
+                }
+            }
+        }
+    }};
+}
+
 impl<const D: usize> Stencil<D> {
+    #[inline]
     pub fn new(shape: Shape1, x: &SVector<f64, D>, inv_dx: f64) -> Self {
         let mut s = Self::default();
         for a in 0..D {
@@ -61,85 +174,61 @@ impl<const D: usize> Stencil<D> {
         xi: &SVector<f64, D>,
         mut f: impl FnMut(usize, f64, SVector<f64, D>, SVector<f64, D>),
     ) {
-        let mut origin = 0usize;
-        let mut d0 = [0.0; D];
-        for a in 0..D {
-            origin += (self.axes[a].base - grid.lo[a]) as usize * grid.stride[a];
-            d0[a] = self.axes[a].base as f64 - xi[a];
-        }
-        origin -= row_offset * grid.stride[0];
-        let ax = &self.axes;
-        // Explicit loops for the dimensions a scene can have (D is a constant, so only one arm
-        // is compiled per instance); node order is axis 0 slowest, the last axis fastest.
-        match D {
-            2 => {
-                let (s0, s1) = (grid.stride[0], grid.stride[1]);
-                for i in 0..3 {
-                    let (w0, g0) = (ax[0].w[i], ax[0].dw[i] * inv_dx);
-                    for j in 0..3 {
-                        let (w1, g1) = (ax[1].w[j], ax[1].dw[j] * inv_dx);
-                        let mut g = SVector::<f64, D>::zeros();
-                        g[0] = g0 * w1;
-                        g[1] = w0 * g1;
-                        let mut d = SVector::<f64, D>::zeros();
-                        d[0] = d0[0] + i as f64;
-                        d[1] = d0[1] + j as f64;
-                        f(origin + i * s0 + j * s1, w0 * w1, g, d);
-                    }
-                }
-            }
-            3 => {
-                let (s0, s1, s2) = (grid.stride[0], grid.stride[1], grid.stride[2]);
-                for i in 0..3 {
-                    let (w0, g0) = (ax[0].w[i], ax[0].dw[i] * inv_dx);
-                    for j in 0..3 {
-                        let (w1, g1) = (ax[1].w[j], ax[1].dw[j] * inv_dx);
-                        let (w01, idx01) = (w0 * w1, origin + i * s0 + j * s1);
-                        for k in 0..3 {
-                            let (w2, g2) = (ax[2].w[k], ax[2].dw[k] * inv_dx);
-                            let mut g = SVector::<f64, D>::zeros();
-                            g[0] = g0 * w1 * w2;
-                            g[1] = w0 * g1 * w2;
-                            g[2] = w01 * g2;
-                            let mut d = SVector::<f64, D>::zeros();
-                            d[0] = d0[0] + i as f64;
-                            d[1] = d0[1] + j as f64;
-                            d[2] = d0[2] + k as f64;
-                            f(idx01 + k * s2, w01 * w2, g, d);
-                        }
-                    }
-                }
-            }
-            _ => {
-                for k in 0..stencil_len(D) {
-                    let mut r = k;
-                    let mut idx = origin;
-                    let mut o = [0usize; D];
-                    for a in (0..D).rev() {
-                        o[a] = r % 3;
-                        r /= 3;
-                        idx += o[a] * grid.stride[a];
-                    }
-                    let mut w = 1.0;
-                    for a in 0..D {
-                        w *= ax[a].w[o[a]];
-                    }
-                    let mut g = SVector::<f64, D>::zeros();
-                    let mut d = SVector::<f64, D>::zeros();
-                    for a in 0..D {
-                        let mut ga = ax[a].dw[o[a]] * inv_dx;
-                        for b in 0..D {
-                            if b != a {
-                                ga *= ax[b].w[o[b]];
-                            }
-                        }
-                        g[a] = ga;
-                        d[a] = d0[a] + o[a] as f64;
-                    }
-                    f(idx, w, g, d);
-                }
-            }
-        }
+        stencil_rows!(
+            self,
+            grid,
+            row_offset,
+            inv_dx,
+            xi,
+            |start| (),
+            |_row, start, j, w, g, d| f(start + j, w, g, d)
+        );
+    }
+
+    /// [`Self::for_each`] handing out the nodes of `nodes` (the slice the indices refer to)
+    /// mutably. Why: the last axis has stride 1, so the stencil is 3^(D−1) runs of three
+    /// consecutive nodes; slicing each run once leaves one bounds check per three nodes
+    /// instead of one per node in the scatters (same values, same order).
+    #[inline(always)]
+    pub fn for_each_mut(
+        &self,
+        nodes: &mut [Node<D>],
+        grid: &Layout<D>,
+        row_offset: usize,
+        inv_dx: f64,
+        xi: &SVector<f64, D>,
+        mut f: impl FnMut(&mut Node<D>, f64, SVector<f64, D>, SVector<f64, D>),
+    ) {
+        stencil_rows!(
+            self,
+            grid,
+            row_offset,
+            inv_dx,
+            xi,
+            |start| &mut nodes[start..start + 3],
+            |row, _start, j, w, g, d| f(&mut row[j], w, g, d)
+        );
+    }
+
+    /// [`Self::for_each_mut`] for reading (the gathers).
+    #[inline(always)]
+    pub fn for_each_ref(
+        &self,
+        nodes: &[Node<D>],
+        grid: &Layout<D>,
+        inv_dx: f64,
+        xi: &SVector<f64, D>,
+        mut f: impl FnMut(&Node<D>, f64, SVector<f64, D>, SVector<f64, D>),
+    ) {
+        stencil_rows!(
+            self,
+            grid,
+            0,
+            inv_dx,
+            xi,
+            |start| &nodes[start..start + 3],
+            |row, _start, j, w, g, d| f(&row[j], w, g, d)
+        );
     }
 }
 
@@ -214,8 +303,58 @@ pub fn gradient<const D: usize>(
     vel: impl Fn(&Node<D>) -> SVector<f64, D>,
 ) -> SMatrix<f64, D, D> {
     let mut l = SMatrix::<f64, D, D>::zeros();
-    st.for_each(&grid.layout, 0, inv_dx, xi, |k, _w, g, _d| {
-        l += vel(&grid.nodes[k]) * g.transpose();
+    st.for_each_ref(&grid.nodes, &grid.layout, inv_dx, xi, |node, _w, g, _d| {
+        l += vel(node) * g.transpose();
     });
     l
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The node-handing visitors visit the same nodes in the same order with the same N, ∇N
+    /// and offsets as the index visitor (reference: [`Stencil::for_each`], exact equality), in
+    /// 1D, 2D and 3D, including a non-zero scatter row offset.
+    fn visitors_agree<const D: usize>() {
+        let dx = 0.1;
+        let inv = 1.0 / dx;
+        let mut grid = Grid::<D>::new(dx);
+        grid.cover(&SVector::repeat(-0.33), &SVector::repeat(0.71));
+        // Tag each node with its linear index so a visited node can be identified.
+        for (k, n) in grid.nodes.iter_mut().enumerate() {
+            n.mass = k as f64;
+        }
+        let shape = Shape1::Gimp { l: 0.25 };
+        for t in 0..50 {
+            let x = SVector::<f64, D>::from_fn(|a, _| -0.3 + 0.0197 * (t * (a + 1)) as f64 % 1.0);
+            let st = Stencil::new(shape, &x, inv);
+            let xi = x * inv;
+            let row_offset = (st.axes[0].base - grid.layout.lo[0]) as usize;
+            let shift = row_offset * grid.layout.stride[0];
+            let mut by_index = Vec::new();
+            st.for_each(&grid.layout, row_offset, inv, &xi, |k, w, g, d| {
+                by_index.push((k + shift, w, g, d))
+            });
+            assert_eq!(by_index.len(), stencil_len(D));
+            let mut by_ref = Vec::new();
+            st.for_each_ref(&grid.nodes, &grid.layout, inv, &xi, |n, w, g, d| {
+                by_ref.push((n.mass as usize, w, g, d))
+            });
+            let mut by_mut = Vec::new();
+            let tail = &mut grid.nodes[shift..];
+            st.for_each_mut(tail, &grid.layout, row_offset, inv, &xi, |n, w, g, d| {
+                by_mut.push((n.mass as usize, w, g, d))
+            });
+            assert_eq!(by_index, by_ref, "D = {D}, point {t}");
+            assert_eq!(by_index, by_mut, "D = {D}, point {t}");
+        }
+    }
+
+    #[test]
+    fn node_visitors_match_index_visitor() {
+        visitors_agree::<1>();
+        visitors_agree::<2>();
+        visitors_agree::<3>();
+    }
 }

@@ -37,6 +37,7 @@ use crate::kinematics::shear_rate;
 use crate::law::{LawError, Parameters, PressureSource, Rheology, StressInput, StressOutput};
 use crate::principal::{eigenvalues, eigenvectors, reassemble};
 use crate::softening::{strength, RateEffect, Softening};
+use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
 
 /// `{"law": "mohr_coulomb", "young_modulus": 2e6, "poisson_ratio": 0.3, "cohesion": 0, "friction_angle": 33}`
@@ -217,6 +218,22 @@ fn solve(n: usize, m: &[[f64; 3]; 3], rhs: &V3) -> Option<V3> {
     }
 }
 
+/// `Dᵉ b` in principal space (`λ tr b + 2G b`, λ = K − 2G/3).
+#[inline]
+fn elastic_flow(m: &Moduli, b: V3) -> V3 {
+    let lam = m.bulk - 2.0 / 3.0 * m.shear;
+    let two_g = 2.0 * m.shear;
+    let tr = lam * (b[0] + b[1] + b[2]);
+    [tr + two_g * b[0], tr + two_g * b[1], tr + two_g * b[2]]
+}
+
+/// Normal `(1 + sin, 0, sin − 1)` of the main Mohr–Coulomb plane (with sin φ), and its flow
+/// direction (with sin ψ).
+#[inline]
+fn main_normal(sin: f64) -> V3 {
+    [1.0 + sin, 0.0, sin - 1.0]
+}
+
 /// The six planes of the ordered sextant: 0 = main MC plane (1–3), 1 = MC plane (1–2),
 /// 2 = MC plane (2–3), 3..6 = tension planes σ1, σ2, σ3 = σt.
 struct Planes {
@@ -238,16 +255,11 @@ impl Planes {
     fn new(surf: &McSurface, m: &Moduli) -> Self {
         let (sp, sq) = (surf.sin_phi, surf.sin_psi);
         let k_mc = 2.0 * surf.cohesion * surf.cos_phi;
-        let lam = m.bulk - 2.0 / 3.0 * m.shear;
-        let two_g = 2.0 * m.shear;
-        let de = |b: V3| {
-            let tr = lam * (b[0] + b[1] + b[2]);
-            [tr + two_g * b[0], tr + two_g * b[1], tr + two_g * b[2]]
-        };
+        let de = |b: V3| elastic_flow(m, b);
         let t = surf.tension;
         Planes {
             normal: [
-                [1.0 + sp, 0.0, sp - 1.0],
+                main_normal(sp),
                 [1.0 + sp, sp - 1.0, 0.0],
                 [0.0, 1.0 + sp, sp - 1.0],
                 [1.0, 0.0, 0.0],
@@ -256,7 +268,7 @@ impl Planes {
             ],
             level: [k_mc, k_mc, k_mc, t, t, t],
             flow: [
-                de([1.0 + sq, 0.0, sq - 1.0]),
+                de(main_normal(sq)),
                 de([1.0 + sq, sq - 1.0, 0.0]),
                 de([0.0, 1.0 + sq, sq - 1.0]),
                 de([1.0, 0.0, 0.0]),
@@ -382,7 +394,6 @@ pub fn classified_return(
     surf: &McSurface,
     moduli: &Moduli,
 ) -> ([f64; 3], ReturnKind) {
-    let planes = Planes::new(surf, moduli);
     let scale = trial[0]
         .abs()
         .max(trial[2].abs())
@@ -393,6 +404,27 @@ pub fn classified_return(
         let big = dl[..n].iter().fold(0.0f64, |a, &v| a.max(v.abs()));
         dl[..n].iter().all(|&v| v >= -1e-10 * big)
     };
+    // The main plane first, without the other eight flows: most returns end there (in the
+    // MPM granular collapse all but ~20 %, callgrind), and building all of `Planes` cost
+    // about as much as the rest of the return. Same arithmetic as `Planes::active(&[MAIN])`
+    // (one-column `solve`), so the result is the same.
+    {
+        let normal = main_normal(surf.sin_phi);
+        let flow = elastic_flow(moduli, main_normal(surf.sin_psi));
+        let r = dot(&normal, &trial) - 2.0 * surf.cohesion * surf.cos_phi;
+        let d = dot(&normal, &flow);
+        if d.abs() > 0.0 {
+            let dl = [r / d, 0.0, 0.0];
+            let mut s = trial;
+            for i in 0..3 {
+                s[i] -= dl[0] * flow[i];
+            }
+            if ok_multipliers(&dl, 1) && admissible(surf, &s, tol) {
+                return (s, ReturnKind::Plane);
+            }
+        }
+    }
+    let planes = Planes::new(surf, moduli);
     let try_set = |set: &[usize]| -> Option<V3> {
         let (s, dl) = planes.active(&trial, set)?;
         (ok_multipliers(&dl, set.len()) && admissible(surf, &s, tol)).then_some(s)
@@ -407,9 +439,9 @@ pub fn classified_return(
 
     use ReturnKind as K;
     let tag = |k: ReturnKind| move |s: V3| (s, k);
-    let found = try_set(&[MAIN])
-        .map(tag(K::Plane))
-        .or_else(|| try_set(&[MAIN, EDGE12]).map(tag(K::ExtensionEdge)))
+    // (The main plane alone was tried above.)
+    let found = try_set(&[MAIN, EDGE12])
+        .map(tag(K::ExtensionEdge))
         .or_else(|| try_set(&[MAIN, EDGE23]).map(tag(K::CompressionEdge)))
         .or_else(|| {
             if !cut_off {
@@ -484,6 +516,72 @@ pub(crate) fn plastic_shear_increment(corrector: &[f64; 3], shear_modulus: f64) 
     dev2.sqrt() / (std::f64::consts::SQRT_2 * shear_modulus)
 }
 
+/// [`trial_stress`] for plane strain (D = 2 and `σ_xz = σ_yz = 0`), or `None` otherwise.
+///
+/// Why: there the spin only has the in-plane pair `W_xy = −W_yx`, so `Q` is a rotation about z
+/// and `Q σ Qᵀ` touches only the in-plane 2×2 block; the general 3×3 products (≈ 30 % of
+/// this law's instructions in the MPM granular-collapse profile, callgrind) mostly multiply
+/// and add exact zeros. The non-zero terms are summed in the order of the 3×3 products
+/// (`Σ_k a_ik b_kj`, k ascending; a dropped term is an exact `+ 0·x`), so the result is the
+/// same (`tests` below compares it with [`trial_stress`] bit for bit).
+#[inline]
+fn plane_trial_stress<const D: usize>(
+    input: &StressInput<D>,
+    moduli: &Moduli,
+) -> Option<(Matrix3<f64>, Matrix3<f64>)> {
+    let s = &input.stress;
+    if D != 2 || s[(0, 2)] != 0.0 || s[(1, 2)] != 0.0 || s[(2, 0)] != 0.0 || s[(2, 1)] != 0.0 {
+        return None;
+    }
+    let l = &input.velocity_gradient;
+    let (l00, l01, l10, l11) = (l[(0, 0)], l[(0, 1)], l[(1, 0)], l[(1, 1)]);
+    let dt = input.dt;
+    // D = ½(L + Lᵀ), W = ½(L − Lᵀ) as in `kinematics` (diagonal of W: (x − x)·½ = 0).
+    let (d00, d11) = ((l00 + l00) * 0.5, (l11 + l11) * 0.5);
+    let (d01, d10) = ((l01 + l10) * 0.5, (l10 + l01) * 0.5);
+    let (w01, w10) = ((l01 - l10) * 0.5, (l10 - l01) * 0.5);
+    let (r00, r01, r10, r11) = if w01 == 0.0 && w10 == 0.0 {
+        (s[(0, 0)], s[(0, 1)], s[(1, 0)], s[(1, 1)])
+    } else {
+        // `half_step_rotation`: A = ½ dt W, θ² = A_yx², Q = I + (A + A²)·2/(1 + θ²) with
+        // (A²)_xx = A_xy A_yx, (A²)_yy = A_yx A_xy and zero off-diagonal.
+        let h = 0.5 * dt;
+        let (a01, a10) = (w01 * h, w10 * h);
+        let k = 2.0 / (1.0 + a10 * a10);
+        let (q00, q01, q10, q11) = (
+            1.0 + (a01 * a10) * k,
+            a01 * k,
+            a10 * k,
+            1.0 + (a10 * a01) * k,
+        );
+        // T = Q σ, then R = T Qᵀ.
+        let (s00, s01, s10, s11) = (s[(0, 0)], s[(0, 1)], s[(1, 0)], s[(1, 1)]);
+        let (t00, t01) = (q00 * s00 + q01 * s10, q00 * s01 + q01 * s11);
+        let (t10, t11) = (q10 * s00 + q11 * s10, q10 * s01 + q11 * s11);
+        (
+            t00 * q00 + t01 * q01,
+            t00 * q10 + t01 * q11,
+            t10 * q00 + t11 * q01,
+            t10 * q10 + t11 * q11,
+        )
+    };
+    let lambda = moduli.bulk - 2.0 / 3.0 * moduli.shear;
+    let lt = lambda * (d00 + d11);
+    let two_g = 2.0 * moduli.shear;
+    let mut trial = *s;
+    trial[(0, 0)] = r00 + (lt + d00 * two_g) * dt;
+    trial[(0, 1)] = r01 + (d01 * two_g) * dt;
+    trial[(1, 0)] = r10 + (d10 * two_g) * dt;
+    trial[(1, 1)] = r11 + (lt + d11 * two_g) * dt;
+    trial[(2, 2)] = s[(2, 2)] + lt * dt;
+    let mut d = Matrix3::zeros();
+    d[(0, 0)] = d00;
+    d[(0, 1)] = d01;
+    d[(1, 0)] = d10;
+    d[(1, 1)] = d11;
+    Some((trial, d))
+}
+
 impl<const D: usize> Rheology<D> for MohrCoulomb {
     fn pressure_source(&self) -> PressureSource {
         PressureSource::FullStress
@@ -499,7 +597,10 @@ impl<const D: usize> Rheology<D> for MohrCoulomb {
     }
     fn update(&self, input: &StressInput<D>, state: &mut [f64]) -> StressOutput {
         let moduli = self.moduli();
-        let (trial, d) = trial_stress(&input.stress, &input.velocity_gradient, input.dt, &moduli);
+        let (trial, d) = match plane_trial_stress(input, &moduli) {
+            Some(t) => t,
+            None => trial_stress(&input.stress, &input.velocity_gradient, input.dt, &moduli),
+        };
         let xi = if self.softening.is_some() {
             state[0]
         } else {
@@ -546,5 +647,70 @@ impl<const D: usize> Rheology<D> for MohrCoulomb {
             stress,
             apparent_viscosity: 0.0,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix2;
+
+    /// The plane-strain fast path reproduces [`trial_stress`] exactly (reference: the general
+    /// 3×3 Hughes–Winget update in `elastic.rs`), with and without spin, and declines
+    /// out-of-plane shear and 3D.
+    #[test]
+    fn plane_trial_matches_general_trial_bitwise() {
+        let moduli = Moduli::from_young_poisson(2e6, 0.3);
+        // Deterministic pseudo-random inputs (LCG), so a failure reproduces.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for case in 0..2000 {
+            let (sxx, syy, sxy, szz) = (rnd() * 1e4, rnd() * 1e4, rnd() * 1e4, rnd() * 1e4);
+            let stress = Matrix3::new(sxx, sxy, 0.0, sxy, syy, 0.0, 0.0, 0.0, szz);
+            let mut l = Matrix2::new(rnd(), rnd(), rnd(), rnd()) * 10.0;
+            if case % 4 == 0 {
+                // Symmetric L: no spin (the unrotated branch).
+                l[(1, 0)] = l[(0, 1)];
+            }
+            let input = StressInput::<2> {
+                velocity_gradient: l,
+                dt: 1e-4 * (1.0 + rnd()),
+                stress,
+                pressure: 0.0,
+                density: 1500.0,
+            };
+            let fast = plane_trial_stress(&input, &moduli).expect("plane input");
+            let slow = trial_stress(&input.stress, &l, input.dt, &moduli);
+            for k in 0..9 {
+                assert_eq!(
+                    fast.0[k].to_bits(),
+                    slow.0[k].to_bits(),
+                    "case {case} σ[{k}]"
+                );
+                assert_eq!(fast.1[k], slow.1[k], "case {case} D[{k}]");
+            }
+        }
+        let mut shear = StressInput::<2> {
+            velocity_gradient: Matrix2::zeros(),
+            dt: 1e-4,
+            stress: Matrix3::identity(),
+            pressure: 0.0,
+            density: 1500.0,
+        };
+        shear.stress[(0, 2)] = 1.0;
+        assert!(plane_trial_stress(&shear, &moduli).is_none());
+        let three = StressInput::<3> {
+            velocity_gradient: Matrix3::zeros(),
+            dt: 1e-4,
+            stress: Matrix3::identity(),
+            pressure: 0.0,
+            density: 1500.0,
+        };
+        assert!(plane_trial_stress(&three, &moduli).is_none());
     }
 }
