@@ -59,11 +59,14 @@
 //! * their kernel correction B⁻¹ is applied only where det B ≥ 0.5 (`pass::MIN_CORRECTION_DET`;
 //!   free-surface particles get the uncorrected gradient, conjugate to the force sum; EOS laws
 //!   keep the correction down to det B = 1e-3);
-//! * a kinematic wall contact after each step puts a particle found behind a wall face back on
-//!   it and removes its velocity into the wall, friction-limited as in the MPM grid contact
-//!   (counted in the run report as `kinematic_wall_contacts`);
 //! * defaults for soil scenes: artificial viscosity α = 0.1 (Bui et al. 2008) and stress
 //!   smoothing every step.
+//!
+//! Every moving particle (any law) has a kinematic wall contact after each step: one found
+//! behind a wall face is put back on it and loses its velocity into the wall, the tangential
+//! part friction-limited as in the MPM grid contact (counted in the run report as
+//! `kinematic_wall_contacts`). The pair forces keep particles off the faces; this guarantees it
+//! where they cannot (an elastoplastic toe in tension, a 3D Bingham front on a heightfield).
 //!
 //! # Periodic direction
 //! `numerics.sph.periodic: {"axis": a, "min": .., "max": ..}` (default none) makes the scene

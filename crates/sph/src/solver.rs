@@ -38,7 +38,7 @@ pub enum Stage {
     Verlet,
     /// Shepard smoothing of the full stress (every `stress_smoothing_interval` steps).
     SmoothStress,
-    /// Kinematic wall contact of full-stress particles (see `Sph::wall_contact`).
+    /// Kinematic wall contact of moving particles (see `Sph::wall_contact`).
     WallContact,
     /// Non-finite check.
     Check,
@@ -59,7 +59,7 @@ impl Stage {
             Stage::Correct => "symplectic corrector",
             Stage::Verlet => "Verlet update",
             Stage::SmoothStress => "stress smoothing",
-            Stage::WallContact => "kinematic wall contact (full-stress particles)",
+            Stage::WallContact => "kinematic wall contact (moving particles)",
             Stage::Check => "non-finite check",
         }
     }
@@ -538,7 +538,7 @@ impl<const D: usize> Sph<D> {
         if f.full && num.stress_smoothing_interval > 0 {
             p.push(Stage::SmoothStress);
         }
-        if f.full && !boundaries_empty {
+        if !boundaries_empty {
             p.push(Stage::WallContact);
         }
         p.push(Stage::Check);
@@ -1148,18 +1148,20 @@ impl<const D: usize> Sph<D> {
         }
     }
 
-    /// Kinematic contact of full-stress particles with the scene's boundaries, after the
-    /// position update: a particle found behind a wall face (φ < 0) is put back on it and loses
+    /// Kinematic contact of moving particles with the scene's boundaries, after the position
+    /// update: a particle found behind a wall face (φ < 0) is put back on it and loses
     /// its velocity into the wall, and with a friction wall its tangential velocity is reduced
     /// by at most μ times the normal velocity removed (Bardenhagen et al. 2001; the MPM grid
     /// contact of this workbench). The wall-pair stresses keep particles off the face almost
     /// always; this is the guarantee the stress pairs cannot give at a toe whose particles are
     /// in tension or detached (no compressive stress to push with): mediterranean-2d's front
-    /// particles crossed the base after 10–13 s without it. Counted in `report()`.
+    /// particles crossed the base after 10–13 s without it. EOS materials get it too: their wall
+    /// pressure keeps them off the face in 2D, but the Bingham front of aso-bridge-3d went 1 dp into
+    /// the heightfield at t = 7 s (dp 7). Counted in `report()`.
     fn wall_contact(&mut self) {
         let st = &mut self.store;
-        let (mats, boundaries) = (&self.mats, &self.boundaries);
-        let (phase, material) = (&st.phase, &st.material);
+        let boundaries = &self.boundaries;
+        let phase = &st.phase;
         let hits: usize = st
             .position
             .par_iter_mut()
@@ -1167,7 +1169,7 @@ impl<const D: usize> Sph<D> {
             .enumerate()
             .with_min_len(1024)
             .map(|(i, (x, v))| {
-                if phase[i] == Phase::Boundary || !mats[material[i] as usize].full_stress {
+                if phase[i] == Phase::Boundary {
                     return 0;
                 }
                 let mut hit = 0;
