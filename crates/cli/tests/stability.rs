@@ -104,7 +104,7 @@ fn unstable_run_stops_with_a_reason(method: &str, numerics: &str, warn: bool) {
 
 #[test]
 fn sph_with_a_huge_time_step_factor_stops_with_a_health_reason() {
-    // cfl = 1, the largest SPH accepts, is above the measured stable 0.8 for water
+    // cfl = 1, the largest SPH accepts, is above the measured stable 0.9 for water
     // (landslide_core::health::MEASURED_STABLE_CFL): the column's collapse gains energy.
     unstable_run_stops_with_a_reason("sph", r#"{ "sph": { "cfl": 1.0 } }"#, true);
 }

@@ -527,8 +527,8 @@ impl<const D: usize> Monitor<D> {
 /// SPH water and HBP: energy growth) or the sweep reached 1, the largest factor either
 /// method accepts. `0.0` would mean no factor down to 0.05 held.
 ///
-/// Margins of the default factors: SPH 0.2 is 4× below water's and HBP's 0.8 and 3× below
-/// Drucker–Prager's 0.6; MPM 0.3 is 1.7× below water's 0.5 (where 0.3 already gains 6 % energy at the
+/// Margins of the default factors: SPH 0.2 is 4.5× below water's 0.9, 4× below HBP's 0.8 and
+/// 3× below Drucker–Prager's 0.6; MPM 0.3 is 1.7× below water's 0.5 (where 0.3 already gains 6 % energy at the
 /// wall impact, 0.5 gains 17 %). Measured with the solvers as of 2026-12-15 04:20 UTC, after
 /// that day's second SPH elastoplastic fix (wall pairs with the extrapolated stress tensor,
 /// constant volume, stress-free detached particles, α 0.1, smoothing every step, kernel
@@ -542,7 +542,7 @@ pub const MEASURED_STABLE_CFL: &[(&str, &str, f64)] = &[
     ("mpm", "coulomb_yield", 1.0),
     ("mpm", "mohr_coulomb", 1.0),
     ("mpm", "drucker_prager", 1.0),
-    ("sph", "newtonian", 0.8),
+    ("sph", "newtonian", 0.9),
     ("sph", "bingham", 1.0),
     ("sph", "herschel_bulkley", 0.8),
     ("sph", "coulomb_yield", 1.0),
