@@ -189,6 +189,8 @@ pub struct Sph<const D: usize> {
     wall_contacts: usize,
     /// Positions at the last neighbour-list build, and the number of builds.
     x_built: Vec<SVector<f64, D>>,
+    /// Moving particles with a wall neighbour at the last build (kinematic contact candidates).
+    near_wall: Vec<bool>,
     list_builds: usize,
 }
 
@@ -491,6 +493,7 @@ impl<const D: usize> Sph<D> {
             boundaries: scene.boundaries.clone(),
             wall_contacts: 0,
             x_built: Vec::new(),
+            near_wall: Vec::new(),
             list_builds: 0,
         };
         for i in 0..n {
@@ -644,6 +647,22 @@ impl<const D: usize> Sph<D> {
             None => cl.neighbour_list(radius),
             Some(p) => cl.neighbour_list_periodic(radius, p),
         };
+        // Moving particles with a wall particle in their list: only they can reach a wall face
+        // before the next build (the others are more than 2h(1 + skin) − dp/2 from every face
+        // and move less than half the skin meanwhile), so only they need the kinematic contact.
+        {
+            let phase = &self.store.phase;
+            let nl = &self.nl;
+            self.near_wall.clear();
+            self.near_wall
+                .par_extend((0..phase.len()).into_par_iter().map(|i| {
+                    phase[i] != Phase::Boundary
+                        && nl
+                            .of(i)
+                            .iter()
+                            .any(|&j| phase[j as usize] == Phase::Boundary)
+                }));
+        }
         // Wall particles only ever sum over moving neighbours (Adami extrapolation, ghost
         // velocities, continuity of dynamic walls): wall–wall pairs are dropped once per build
         // instead of skipped at every stage of every step.
@@ -1161,7 +1180,7 @@ impl<const D: usize> Sph<D> {
     fn wall_contact(&mut self) {
         let st = &mut self.store;
         let boundaries = &self.boundaries;
-        let phase = &st.phase;
+        let near_wall = &self.near_wall;
         let hits: usize = st
             .position
             .par_iter_mut()
@@ -1169,15 +1188,18 @@ impl<const D: usize> Sph<D> {
             .enumerate()
             .with_min_len(1024)
             .map(|(i, (x, v))| {
-                if phase[i] == Phase::Boundary {
+                if !near_wall[i] {
                     return 0;
                 }
                 let mut hit = 0;
                 for b in boundaries {
-                    let (phi, n) = b.distance_and_normal(x);
+                    // The distance alone first (cheaper for containers); the normal only for
+                    // the rare particle behind a face.
+                    let phi = b.signed_distance(x);
                     if phi >= 0.0 || !phi.is_finite() {
                         continue;
                     }
+                    let (phi, n) = b.distance_and_normal(x);
                     hit = 1;
                     *x += n * (-phi);
                     let vn = v.dot(&n);
