@@ -282,6 +282,13 @@ fn moving_particle<
         // A dry wall (p_j = 0) acts like the missing material beyond a free surface: the
         // particle's own stress term is dropped too (wet = 0).
         let wet = pj.wet as f64;
+        // Full-stress particle against a wall: the pair's stress term, used by the momentum sum
+        // and by the slip/friction projection below (computed once).
+        let wall_pair = if STRESS && fsi && pj.wall() {
+            (wci * wet + inp.wc[j]) * gw
+        } else {
+            SVector::zeros()
+        };
         let force = if STRESS {
             if pj.group == pi.group {
                 support += pj.vol * prm.kernel.w_of::<S>(r);
@@ -292,7 +299,7 @@ fn moving_particle<
                 // particle's own term cancels over a full support as in the interior, and
                 // neither side pulls. (With σ_i in this pair under tension, the one-sided wall
                 // sum pulled the toe particle of mediterranean-2d *into* the seabed.)
-                (wci * wet + inp.wc[j]) * gw - gw * pi_ij
+                wall_pair - gw * pi_ij
             } else if pj.wall() {
                 gw * (-(pi.pw2 * wet + pj.pr2) - pi_ij)
             } else {
@@ -342,7 +349,7 @@ fn moving_particle<
             // Slip and friction walls: normal pressure force only (projected after the sum).
             let slip = 1.0 - full;
             acc_slip += if fsi {
-                (wci * wet + inp.wc[j]) * gw * (pj.m * slip)
+                wall_pair * (pj.m * slip)
             } else {
                 gw * (-(pi.pw2 * wet + pj.pr2) * pj.m * slip)
             };

@@ -148,25 +148,18 @@ pub fn artificial_stress<const D: usize>(
                 return;
             }
             // In-plane block only (2D: the zz component does not act on the 2D momentum).
-            let mut s = Matrix3::zeros();
-            for a in 0..D {
-                for b in 0..D {
-                    s[(a, b)] = stress[i][(a, b)];
-                }
-            }
-            let eig = s.symmetric_eigen();
             let rho2 = density[i] * density[i];
-            let mut rp = Matrix3::zeros();
-            for a in 0..3 {
-                let sa = eig.eigenvalues[a];
-                rp[(a, a)] = if sa > 0.0 { -eps * sa / rho2 } else { 0.0 };
-            }
-            let rr = eig.eigenvectors * rp * eig.eigenvectors.transpose();
-            for a in 0..D {
-                for b in 0..D {
-                    r[(a, b)] = rr[(a, b)];
-                }
-            }
+            *r =
+                map_principal_block::<D>(
+                    &stress[i],
+                    |sa| {
+                        if sa > 0.0 {
+                            -eps * sa / rho2
+                        } else {
+                            0.0
+                        }
+                    },
+                );
         });
 }
 
@@ -207,9 +200,13 @@ pub fn smooth_stress<const D: usize>(
         });
 }
 
-/// Compressive part of the in-plane block of `s` (positive principal stresses dropped).
-fn compressive_block<const D: usize>(s: &Matrix3<f64>) -> SMatrix<f64, D, D> {
-    // In-plane block embedded in 3×3 (2D: the zz row is zero, an eigenvalue 0 along z).
+/// `f` applied to the principal values of the in-plane block of `s`, rotated back: the block is
+/// embedded in 3×3 (2D: the zz row is zero, an eigenvalue 0 along z) and the D×D block of the
+/// result returned. Shared by the artificial stress and the wall-pair stress.
+fn map_principal_block<const D: usize>(
+    s: &Matrix3<f64>,
+    f: impl Fn(f64) -> f64,
+) -> SMatrix<f64, D, D> {
     let mut m = Matrix3::zeros();
     for a in 0..D {
         for c in 0..D {
@@ -217,7 +214,7 @@ fn compressive_block<const D: usize>(s: &Matrix3<f64>) -> SMatrix<f64, D, D> {
         }
     }
     let eig = m.symmetric_eigen();
-    let d = Matrix3::from_diagonal(&eig.eigenvalues.map(|l| l.min(0.0)));
+    let d = Matrix3::from_diagonal(&eig.eigenvalues.map(f));
     let full = eig.eigenvectors * d * eig.eigenvectors.transpose();
     let mut b = SMatrix::<f64, D, D>::zeros();
     for a in 0..D {
@@ -226,6 +223,11 @@ fn compressive_block<const D: usize>(s: &Matrix3<f64>) -> SMatrix<f64, D, D> {
         }
     }
     b
+}
+
+/// Compressive part of the in-plane block of `s` (positive principal stresses dropped).
+fn compressive_block<const D: usize>(s: &Matrix3<f64>) -> SMatrix<f64, D, D> {
+    map_principal_block::<D>(s, |l| l.min(0.0))
 }
 
 /// Stresses (over ρ²) that full-stress particles and walls use in their pairs, `wc`:
