@@ -230,7 +230,10 @@ pub mod aso_bridge {
         );
         let t = thickness();
         s["gravity"] = json!([0.0, 0.0, -9.8]);
-        s["domain"] = json!({ "min": [-80.0, -160.0, -40.0], "max": [740.0, 160.0, 330.0] });
+        // 640 m across: the mass turns into the gorge, which runs across y, and spreads along
+        // it (at dp 7 MPM reached the side of a 320 m wide domain at 64.7 s). The top leaves
+        // room for the flanks, 235 m + 310 m · tan 25° = 380 m at the outer crown.
+        s["domain"] = json!({ "min": [-80.0, -320.0, -40.0], "max": [740.0, 320.0, 400.0] });
         let half = SOURCE_WIDTH / 2.0;
         let surface = heightfield([0.0, -half], 5.0, 29, 31, |x, _| {
             DROP - x * tan_deg(SLOPE_DEG)
@@ -239,8 +242,8 @@ pub mod aso_bridge {
             "shape": { "heightfield_layer": { "surface": surface, "depth": r3(t),
                        "footprint": [[0.0, -half], [SOURCE_LENGTH, -half], [SOURCE_LENGTH, half], [0.0, half]] } },
             "material": "volcanic_soil", "phase": "soil" }]);
-        // x from -60 to 720, y from -150 to 150 every 5 m: every profile break lies on a node.
-        let ground = heightfield([-60.0, -150.0], 5.0, 157, 61, |x, y| {
+        // x from -60 to 720, y from -310 to 310 every 5 m: every profile break lies on a node.
+        let ground = heightfield([-60.0, -310.0], 5.0, 157, 125, |x, y| {
             // Nodes at x < 0 are the plateau behind the crown; at x = 0 the sliding surface
             // (the head scarp is the one-cell ramp between x = -5 and 0).
             terrain_z(x, y)
@@ -503,7 +506,8 @@ pub mod mediterranean {
             "output": { "interval": 1.0 },
             "rest": { "enabled": true, "speed_m_s": 0.05, "hold_time_s": 2.0, "min_time_s": 5.0 },
             "probes": { "direction": [1.0, 0.0], "materials": ["clay"], "tracked": tracked_json(&g) },
-            "numerics": { "sph": {}, "mpm": { "particles_per_direction": 2, "damping": 0.05 } }
+            // Paper 002's local damping α = 0.05 in both methods (the same Cundall rule).
+            "numerics": { "sph": { "damping": 0.05 }, "mpm": { "particles_per_direction": 2, "damping": 0.05 } }
         })
     }
 

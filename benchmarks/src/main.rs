@@ -260,7 +260,7 @@ fn write_papers(
          the explanation of each difference from the published values.\n",
         args.join(" "),
         methods.join(","),
-        if quick { "2D cases at dp and dp/2" } else { "dp, dp/2, dp/4 (aso-bridge-3d: 2dp, dp, dp/2)" }
+        if quick { "2D cases at dp and dp/2" } else { "2D cases at dp, dp/2, dp/4; 3D cases at 4dp, 2dp, dp" }
     );
     let md = report::markdown(records, &refs, &header);
     let md_path = out.join("papers.md");

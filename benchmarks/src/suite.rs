@@ -3,9 +3,10 @@
 //! one run at a time (each run uses every core itself), reading each run's `summary.json`.
 //!
 //! Resolutions are the scene's dp divided by the case's divisors (each halving dp):
-//! 2D cases 1, 2, 4 (dp, dp/2, dp/4); `aso-bridge-3d` 0.5, 1, 2 (2dp, dp, dp/2: 0.2k, 1.6k,
-//! 13k particles, since dp/4 would be 100k particles over 50 s simulated); `aso-lab-3d` 1, 2,
-//! 4. Quick mode runs the 2D cases only at dp and dp/2 with the full simulated time (they
+//! 2D cases 1, 2, 4 (dp, dp/2, dp/4); the 3D cases 0.25, 0.5, 1 (4dp, 2dp, dp), since on 2
+//! cores the paper's dp is the finest 3D resolution that fits a session: SPH `aso-bridge-3d`
+//! at dp 7 (1.7k moving particles, 120 s simulated) takes ≈ 17 min and every halving costs
+//! 16× (8× particles, 2× steps). Quick mode runs the 2D cases only at dp and dp/2 with the full simulated time (they
 //! stop at rest), which is a few minutes on 2 cores.
 
 use crate::records::{RunRecord, RunStatus, Summary};
@@ -32,8 +33,8 @@ pub fn paper_cases() -> Vec<CaseSpec> {
         c("aso-bridge-2d", &[1.0, 2.0, 4.0], true),
         c("aso-lab-2d", &[1.0, 2.0, 4.0], true),
         c("mediterranean-2d", &[1.0, 2.0, 4.0], true),
-        c("aso-bridge-3d", &[0.5, 1.0, 2.0], false),
-        c("aso-lab-3d", &[1.0, 2.0, 4.0], false),
+        c("aso-bridge-3d", &[0.25, 0.5, 1.0], false),
+        c("aso-lab-3d", &[0.25, 0.5, 1.0], false),
     ]
 }
 
@@ -248,7 +249,7 @@ mod tests {
             .filter(|j| j.case == "aso-bridge-3d" && j.method == "mpm")
             .map(|j| j.dp)
             .collect();
-        assert_eq!(bridge3, vec![14.0, 7.0, 3.5]);
+        assert_eq!(bridge3, vec![28.0, 14.0, 7.0]);
         let quick = plan(
             &paper_cases(),
             &methods,

@@ -1,7 +1,10 @@
 //! Diagnostic run of a scene file with the SPH solver: prints, every `every` steps, the time
 //! step, the fastest moving particle (speed, position, pressure) and the lowest moving particle.
-//! `cargo run --release -p landslide-sph --example diag_scene -- scene.json steps [every] [id]`
-//! (with `id`, that particle is printed instead of the fastest one)
+//! `cargo run --release -p landslide-sph --example diag_scene -- scene.json steps [every] [id] [from]`
+//! (with `id`, that particle is printed instead of the fastest one, with its kernel support,
+//! acceleration and velocity gradient; with `from`, nothing is printed before t = from).
+//! Steps land on the scene's output times as `landslide run` does, so a run is reproduced step
+//! for step.
 
 use landslide_core::{parse_scene_str, seed_particles, Phase, SceneSource, Solver};
 use landslide_sph::Sph;
@@ -15,6 +18,7 @@ fn main() {
     let every: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
     // Optional stable id to follow instead of the fastest particle.
     let follow: Option<u64> = args.get(4).and_then(|s| s.parse().ok());
+    let from: f64 = args.get(5).and_then(|s| s.parse().ok()).unwrap_or(0.0);
     let text = std::fs::read_to_string(path).expect("read scene");
     let src = SceneSource::new(path, ".");
     let scene = parse_scene_str(&text, &src)
@@ -29,15 +33,31 @@ fn main() {
         s.sound_speed(),
         s.wall_particles()
     );
+    let interval = scene.output.interval;
+    let mut next_output = 1.0;
     let mut t = 0.0;
     for k in 0..steps {
-        let dt = s.stable_dt();
+        // Same landing rule as the driver (landslide_core::driver::run).
+        let dt_stable = s.stable_dt();
+        let remaining = next_output * interval - t;
+        let (dt, lands) = if remaining <= dt_stable * (1.0 + 1e-12) {
+            (remaining, true)
+        } else if remaining < 2.0 * dt_stable {
+            (0.5 * remaining, false)
+        } else {
+            (dt_stable, false)
+        };
         if let Err(e) = s.step(dt) {
             println!("step {k}: {e}");
             break;
         }
-        t += dt;
-        if k % every == 0 {
+        if lands {
+            t = next_output * interval;
+            next_output += 1.0;
+        } else {
+            t += dt;
+        }
+        if k % every == 0 && t >= from {
             let st = s.store();
             let mut best = (0.0, 0usize);
             for i in 0..st.len() {
@@ -65,6 +85,15 @@ fn main() {
                 st.density[i],
                 sig.map(|m| [m[(0, 0)], m[(1, 1)], m[(0, 1)], m[(2, 2)]])
             );
+            if follow.is_some() {
+                let d = &s.derivatives()[i];
+                println!(
+                    "    support {:.3} acc {:?} L {:?}",
+                    d.support,
+                    d.acc.as_slice(),
+                    s.velocity_gradients()[i].as_slice()
+                );
+            }
         }
     }
 }

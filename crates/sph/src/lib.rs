@@ -25,8 +25,10 @@
 //! * Elastoplastic laws (Mohr–Coulomb with softening, Drucker–Prager;
 //!   `PressureSource::FullStress`) integrate the whole Cauchy stress (Bui et al. 2008) and
 //!   enter the momentum equation as `Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j²)·∇W`, with the artificial
-//!   stress of Gray, Monaghan & Swift (2001) against the tensile instability and Shepard
-//!   smoothing of σ every `stress_smoothing_interval` steps.
+//!   stress of Gray, Monaghan & Swift (2001) against the tensile instability, Shepard
+//!   smoothing of the mean stress every `stress_smoothing_interval` steps and of the whole
+//!   tensor every `deviatoric_smoothing_interval`-th time, with empty space counted as
+//!   stress-free (traction-free surface; `stress::smooth_stress`).
 //!
 //! # Boundaries
 //! Fixed wall particles sampled from terrain and walls (⌈2h/dp⌉ layers: the full support),

@@ -99,10 +99,21 @@ pub struct SphNumerics {
     pub artificial_stress: f64,
     /// Exponent n of f = W(r)/W(dp) in the artificial stress (default 4).
     pub artificial_stress_exponent: i32,
-    /// Elastoplastic laws: Shepard-smooth the stress every this many steps (default 1, every
-    /// step: with 20 the elastic block of `incline-block-2d` grew stress noise of 50 × ρgH
-    /// and blew up at t = 0.07 s; with 1 it slides at the analytic acceleration; 0 disables).
+    /// Elastoplastic laws: Shepard-smooth the mean stress every this many steps (default 1,
+    /// every step; 0 disables all stress smoothing). The volumetric stiffness of a nearly
+    /// incompressible soil (ν = 0.49: K = 50 G) makes a pressure checkerboard grow within a
+    /// few seconds without it: mediterranean-2d blew up at t = 3.6 s with no smoothing.
+    /// See `deviatoric_smoothing_interval` for the deviatoric part.
     pub stress_smoothing_interval: usize,
+    /// Elastoplastic laws: Shepard-smooth the whole stress tensor, deviatoric part included,
+    /// at every this many smoothing steps (default 20; 1 smooths the whole tensor every time,
+    /// 0 never). Smoothing the deviator every step averaged the shear stress away: the slab of
+    /// mediterranean-2d stayed at a median von Mises stress of 2–6 kPa (yield √3 c = 26 kPa),
+    /// hardly yielded (mean plastic strain 0.001) and spread as a one-particle sheet to a
+    /// 1013 m runout; with 20 it yields as in MPM and stops at 690 m. Never smoothing it let
+    /// the elastic block of `incline-block-2d` accelerate 5.4 % faster than the analytic
+    /// g(sin θ − μ cos θ) (shear noise at the base); with 20 it is within 0.1 %.
+    pub deviatoric_smoothing_interval: usize,
     /// Reorder the particles by cell at every this many neighbour-list builds, for memory
     /// locality (default 1: at every build).
     pub reorder_interval: usize,
@@ -119,6 +130,10 @@ pub struct SphNumerics {
     /// viscosity whose viscous time-step bound equals the acoustic one:
     /// η_cap = factor · 0.125 ρ0 h c0 / CFL (default 1.0; 0 disables the cap).
     pub viscosity_cap_factor: f64,
+    /// Local (Cundall 1987) damping α of each particle's unbalanced force,
+    /// `a_c ← a_c − α |a_c| sign(v_c)` per component (default 0; the rule of
+    /// `numerics.mpm.damping`, so a scene can give both methods paper 002's α = 0.05).
+    pub damping: f64,
     /// One periodic direction (default none; see [`PeriodicSpec`]).
     pub periodic: Option<PeriodicSpec>,
 }
@@ -142,11 +157,13 @@ impl Default for SphNumerics {
             artificial_stress: 0.3,
             artificial_stress_exponent: 4,
             stress_smoothing_interval: 1,
+            deviatoric_smoothing_interval: 20,
             viscosity_cap_factor: 1.0,
             hydrostatic_init: true,
             reorder_interval: 1,
             neighbour_skin: 0.1,
             periodic: None,
+            damping: 0.0,
         }
     }
 }
@@ -210,6 +227,9 @@ impl SphNumerics {
         }
         if !(parsed.neighbour_skin.is_finite() && (0.0..=1.0).contains(&parsed.neighbour_skin)) {
             return Err(err("neighbour_skin", "expected a number in [0, 1]"));
+        }
+        if !(0.0..1.0).contains(&parsed.damping) {
+            return Err(err("damping", "expected a number in [0, 1)"));
         }
         if parsed.reorder_interval == 0 {
             return Err(err("reorder_interval", "expected a positive integer"));

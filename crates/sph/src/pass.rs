@@ -137,9 +137,9 @@ pub struct Deriv<const D: usize> {
     /// max_j |h v_ij·x_ij/(r²+η²)| (acoustic–viscous time-step bound).
     pub visc: f64,
     /// Kernel support filled by material of the particle's own kind, Σ_j V_j W_ij over
-    /// same-material moving neighbours including itself (≈ 1 inside, ≈ 0.5 on a flat free
-    /// surface; `STRESS` only, else 1). A full-stress particle with little support has left
-    /// the body (see `stress::release_detached`).
+    /// same-material moving neighbours including itself (≈ 1 inside, 0.77 in the top row of
+    /// a body, 0.28 alone; `STRESS` only, else 1). A full-stress particle with little support
+    /// has left the body (see `stress::DETACHED_SUPPORT`).
     pub support: f64,
 }
 

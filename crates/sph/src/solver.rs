@@ -36,7 +36,8 @@ pub enum Stage {
     Correct,
     /// Verlet update.
     Verlet,
-    /// Shepard smoothing of the full stress (every `stress_smoothing_interval` steps).
+    /// Shepard smoothing of the mean stress (every `stress_smoothing_interval` steps) and of
+    /// the whole tensor (every `deviatoric_smoothing_interval`-th time).
     SmoothStress,
     /// Kinematic wall contact of moving particles (see `Sph::wall_contact`).
     WallContact,
@@ -607,6 +608,12 @@ impl<const D: usize> Sph<D> {
         &self.vgrad
     }
 
+    /// Derivatives of the last force pass (acceleration, density rate, kernel support sums),
+    /// indexed like the store; for diagnostics.
+    pub fn derivatives(&self) -> &[Deriv<D>] {
+        &self.deriv
+    }
+
     /// Neighbour lists with a Verlet skin (`numerics.sph.neighbour_skin`): kept while no pair
     /// can have come within the support unseen, else rebuilt (cell list, reorder by cell,
     /// lists of radius 2h(1 + skin)).
@@ -984,6 +991,14 @@ impl<const D: usize> Sph<D> {
             (true, true, false, true) => run!(true, true, false, true),
             (true, true, true, true) => run!(true, true, true, true),
         }
+        if self.num.damping > 0.0 {
+            local_damping(
+                self.num.damping,
+                &self.work.is_wall,
+                &self.store.velocity,
+                &mut self.deriv,
+            );
+        }
         let (ma, mv) = self
             .deriv
             .par_iter()
@@ -1144,9 +1159,12 @@ impl<const D: usize> Sph<D> {
     }
 
     fn smooth_stress(&mut self) {
-        if self.steps % self.num.stress_smoothing_interval != 0 {
+        let every = self.num.stress_smoothing_interval;
+        if self.steps % every != 0 {
             return;
         }
+        let dev = self.num.deviatoric_smoothing_interval;
+        let mean_only = dev == 0 || (self.steps / every) % dev != 0;
         let st = &mut self.store;
         let is_fs: Vec<bool> = (0..st.len())
             .map(|i| {
@@ -1162,6 +1180,7 @@ impl<const D: usize> Sph<D> {
                 &st.material,
                 &is_fs,
                 &self.periodic,
+                mean_only,
                 stress,
             );
         }
@@ -1455,5 +1474,64 @@ impl<const D: usize> Solver<D> for Sph<D> {
             skipped: self.skipped.clone(),
             facts,
         }
+    }
+}
+
+/// Local (Cundall 1987) damping of each moving particle's unbalanced force, per component:
+/// `a_c ← a_c − α |a_c| sign(v_c)`, the same rule as the MPM solver applies to its nodal forces
+/// (paper 002's Anura3D runs use α = 0.05). It removes a fraction α of the work of the net
+/// force on every particle and leaves a particle at rest, or one whose forces balance, alone.
+fn local_damping<const D: usize>(
+    alpha: f64,
+    is_wall: &[bool],
+    velocity: &[SVector<f64, D>],
+    deriv: &mut [Deriv<D>],
+) {
+    deriv
+        .par_iter_mut()
+        .zip(velocity.par_iter())
+        .zip(is_wall.par_iter())
+        .with_min_len(2048)
+        .for_each(|((d, v), &wall)| {
+            if wall {
+                return;
+            }
+            for c in 0..D {
+                // f64::signum(0.0) is 1: a component at rest is left alone.
+                if v[c] != 0.0 {
+                    d.acc[c] -= alpha * d.acc[c].abs() * v[c].signum();
+                }
+            }
+        });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn local_damping_removes_alpha_of_the_force_along_the_motion() {
+        // Cundall (1987): a_c − α |a_c| sign(v_c). Falling particle with a = g: a(1 − α);
+        // rising against gravity: |a|(1 + α); at rest or a wall: untouched.
+        let g = -9.81;
+        let mut d = vec![
+            Deriv::<2> {
+                acc: SVector::<f64, 2>::new(2.0, g),
+                ..Default::default()
+            };
+            4
+        ];
+        let v = vec![
+            SVector::<f64, 2>::new(1.0, -3.0),
+            SVector::<f64, 2>::new(-1.0, 3.0),
+            SVector::<f64, 2>::new(0.0, 0.0),
+            SVector::<f64, 2>::new(1.0, -3.0),
+        ];
+        let wall = vec![false, false, false, true];
+        local_damping(0.05, &wall, &v, &mut d);
+        assert_eq!(d[0].acc, SVector::<f64, 2>::new(2.0 * 0.95, g * 0.95));
+        assert_eq!(d[1].acc, SVector::<f64, 2>::new(2.0 * 1.05, g * 1.05));
+        assert_eq!(d[2].acc, SVector::<f64, 2>::new(2.0, g));
+        assert_eq!(d[3].acc, SVector::<f64, 2>::new(2.0, g));
     }
 }

@@ -9,8 +9,10 @@
 //!   store's stress column (Bui et al. 2008); the pressure is `−tr σ/3`.
 //! * Artificial stress for full-stress laws (Gray, Monaghan & Swift 2001): principal
 //!   components `R'_a = −ε σ'_a/ρ²` where `σ'_a > 0` (tension), rotated back.
-//! * Stress smoothing for full-stress laws: Shepard filter `σ_i ← Σ V_j σ_j W_ij / Σ V_j W_ij`
-//!   over neighbours of the same material.
+//! * Stress smoothing for full-stress laws: Shepard filter over neighbours of the same
+//!   material, `σ_i ← Σ V_j σ_j W_ij / max(Σ V_j W_ij, 1 − O_i)` with `O_i` the support of
+//!   walls and other materials (empty space enters as σ = 0), of the mean stress only or of
+//!   the whole tensor (see [`smooth_stress`]).
 
 use crate::kernel::Kernel;
 use landslide_core::neighbour::{NeighbourList, Periodic};
@@ -69,8 +71,9 @@ pub fn update_eos_laws<const D: usize>(
 }
 
 /// Kernel support `Σ_j V_j W_ij` (same material, self included) below which a full-stress
-/// particle counts as detached from its body: a flat free surface has ≈ 0.5, the particle alone
-/// ≈ 0.28 (Wendland, h = √2 dp in 2D), so 0.4 means "fewer neighbours than half a surface".
+/// particle counts as detached from its body. On a square lattice (Wendland, h = √2 dp in 2D):
+/// 1.006 inside, 0.768 in the top row of a body, 0.586 at a right-angled corner, 0.529 in a
+/// lone row of particles, 0.279 for the particle alone; 0.4 means "less than a lone row".
 pub const DETACHED_SUPPORT: f64 = 0.4;
 
 /// Update full-stress laws in the store's stress column and plastic state.
@@ -163,7 +166,24 @@ pub fn artificial_stress<const D: usize>(
         });
 }
 
-/// Shepard smoothing of the full stress over same-material moving neighbours.
+/// Shepard smoothing of the stress over same-material moving neighbours, with empty space
+/// counted as stress-free material; with `mean_only` only the mean stress is replaced and each
+/// particle keeps its own deviator.
+///
+/// `σ̄_i = Σ_j σ_j W_ij V_j / max(S_i, 1 − O_i)` over same-material full-stress neighbours `j`
+/// (self included), where `S_i = Σ_j W_ij V_j` is their kernel support and `O_i` that of every
+/// other neighbour (walls, other materials). In the interior `S_i ≈ 1 − O_i` (partition of
+/// unity) and this is the plain Shepard average; next to a wall or another material too. At a
+/// free surface the empty part of the support enters with σ = 0, the traction-free condition:
+/// the plain average gave a surface particle the stress of the rows below it (at dp 5 in
+/// mediterranean-2d, 76–120 kPa where the lithostatic stress is ≈ 13 kPa), its own stress term
+/// then pushed it off the surface at up to 100 m/s², and the particles thrown out this way
+/// ended the run (one left the domain at t = 41.3 s).
+///
+/// `mean_only`: `σ_i ← σ_i + (tr σ̄_i − tr σ_i)/3 · I`, the volumetric analogue of the MPM
+/// solver's volumetric smoothing; see `SphNumerics::deviatoric_smoothing_interval` for why the
+/// deviator is smoothed only now and then.
+#[allow(clippy::too_many_arguments)]
 pub fn smooth_stress<const D: usize>(
     kernel: &Kernel,
     nl: &NeighbourList,
@@ -172,6 +192,7 @@ pub fn smooth_stress<const D: usize>(
     material: &[u16],
     is_full_stress: &[bool],
     periodic: &Option<Periodic>,
+    mean_only: bool,
     stress: &mut [Matrix3<f64>],
 ) {
     let old = stress.to_vec();
@@ -184,18 +205,29 @@ pub fn smooth_stress<const D: usize>(
                 return;
             }
             let mut acc = Matrix3::zeros();
-            let mut w = 0.0;
+            let mut same = 0.0;
+            let mut other = 0.0;
             for &j in nl.of(i) {
                 let j = j as usize;
+                let wij = kernel.w(crate::pass::delta(periodic, &x[i], &x[j]).norm()) * vol[j];
                 if !is_full_stress[j] || material[j] != material[i] {
+                    other += wij;
                     continue;
                 }
-                let wij = kernel.w(crate::pass::delta(periodic, &x[i], &x[j]).norm()) * vol[j];
                 acc += old[j] * wij;
-                w += wij;
+                same += wij;
             }
-            if w > 0.0 {
-                *s = acc / w;
+            let norm = same.max(1.0 - other);
+            if norm > 0.0 {
+                let avg = acc / norm;
+                if mean_only {
+                    let own = old[i];
+                    let m_own = own.trace() / 3.0;
+                    let m_avg = avg.trace() / 3.0;
+                    *s = own + Matrix3::identity() * (m_avg - m_own);
+                } else {
+                    *s = avg;
+                }
             }
         });
 }
@@ -290,4 +322,89 @@ pub fn wall_pair_stress<const D: usize>(
                 *wc = compressive_block::<D>(&s) / rho2;
             }
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::KernelKind;
+    use landslide_core::neighbour::CellList;
+
+    /// A 12 × 12 square lattice (dp = 1, V = 1), rows 0–2 walls (not full-stress), the rest one
+    /// material; Wendland C2 with h = √2 dp as the solver uses in 2D.
+    fn lattice() -> (Kernel, NeighbourList, Vec<SVector<f64, 2>>, Vec<bool>) {
+        let mut x = Vec::new();
+        let mut fs = Vec::new();
+        for r in 0..12 {
+            for c in 0..12 {
+                x.push(SVector::<f64, 2>::new(c as f64 + 0.5, r as f64 + 0.5));
+                fs.push(r >= 3);
+            }
+        }
+        let kernel = Kernel::new(KernelKind::WendlandC2, 2f64.sqrt(), 2);
+        let nl = CellList::build(&x, kernel.support()).neighbour_list(kernel.support());
+        (kernel, nl, x, fs)
+    }
+
+    fn at(r: usize, c: usize) -> usize {
+        12 * r + c
+    }
+
+    fn sigma0() -> Matrix3<f64> {
+        Matrix3::new(-3.0, 1.0, 0.0, 1.0, -5.0, 0.0, 0.0, 0.0, -4.0)
+    }
+
+    #[test]
+    fn uniform_stress_is_kept_inside_and_at_walls_and_relaxed_at_a_free_surface() {
+        let (kernel, nl, x, fs) = lattice();
+        let vol = vec![1.0; x.len()];
+        let mat = vec![0u16; x.len()];
+        let mut s = vec![sigma0(); x.len()];
+        smooth_stress(&kernel, &nl, &x, &vol, &mat, &fs, &None, false, &mut s);
+        // Interior and first row above the walls: the plain Shepard average of a uniform
+        // field is the field; the lattice sum Σ V W differs from 1 by < 1 % (partition of
+        // unity of Wendland C2 at h = 1.41 dp), which is the tolerance.
+        for i in [at(7, 6), at(3, 6)] {
+            assert!(
+                (s[i] - sigma0()).norm() < 0.01 * sigma0().norm(),
+                "{i}: {}",
+                s[i]
+            );
+        }
+        // Top row (free surface half a spacing above): the empty part of the support counts
+        // as σ = 0, so the result is S_i σ0 with S_i = Σ_j V_j W_ij over the material, 0.768
+        // on this lattice (direct sum of W over the half-plane rows, interior 1.006).
+        let top = at(11, 6);
+        let support: f64 = nl
+            .of(top)
+            .iter()
+            .map(|&j| kernel.w((x[top] - x[j as usize]).norm()))
+            .sum();
+        assert!((0.75..0.78).contains(&support), "surface support {support}");
+        assert!((s[top] - sigma0() * support).norm() < 1e-12 * sigma0().norm());
+        // Walls are not touched.
+        assert_eq!(s[at(0, 0)], sigma0());
+    }
+
+    #[test]
+    fn mean_only_smoothing_keeps_each_particles_deviator() {
+        let (kernel, nl, x, fs) = lattice();
+        let vol = vec![1.0; x.len()];
+        let mat = vec![0u16; x.len()];
+        // A checkerboard of pressure and shear: the fields smoothing is meant for.
+        let field: Vec<Matrix3<f64>> = (0..x.len())
+            .map(|i| sigma0() * (1.0 + 0.5 * ((i % 12 + i / 12) % 2) as f64))
+            .collect();
+        let mut full = field.clone();
+        smooth_stress(&kernel, &nl, &x, &vol, &mat, &fs, &None, false, &mut full);
+        let mut mean = field.clone();
+        smooth_stress(&kernel, &nl, &x, &vol, &mat, &fs, &None, true, &mut mean);
+        let dev = |m: &Matrix3<f64>| m - Matrix3::identity() * (m.trace() / 3.0);
+        for i in [at(7, 6), at(7, 7), at(11, 3)] {
+            assert!((dev(&mean[i]) - dev(&field[i])).norm() < 1e-12);
+            assert!((mean[i].trace() - full[i].trace()).abs() < 1e-12);
+            // and the smoothing did change the mean stress of the checkerboard
+            assert!((mean[i].trace() - field[i].trace()).abs() > 0.1);
+        }
+    }
 }
