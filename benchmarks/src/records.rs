@@ -33,6 +33,22 @@ pub struct Summary {
     pub end_time_s: Option<f64>,
     /// Tracked points' final displacement along `x` (m), by probe name.
     pub tracked_dx_m: BTreeMap<String, f64>,
+    /// Stages and terms the method left out for this scene (`method_report.skipped`).
+    pub skipped: Vec<String>,
+    /// Optional particle-store columns that were allocated (`allocated_columns`).
+    pub allocated_columns: Vec<String>,
+    /// Heap bytes of the particle store.
+    pub store_heap_bytes: Option<f64>,
+}
+
+fn strings(v: Option<&Value>) -> Vec<String> {
+    v.and_then(Value::as_array)
+        .map(|a| {
+            a.iter()
+                .filter_map(|x| x.as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default()
 }
 
 fn num(v: &Value, key: &str) -> Option<f64> {
@@ -80,6 +96,9 @@ impl Summary {
                         .collect()
                 })
                 .unwrap_or_default(),
+            skipped: strings(v.get("method_report").and_then(|m| m.get("skipped"))),
+            allocated_columns: strings(v.get("allocated_columns")),
+            store_heap_bytes: num(v, "store_heap_bytes"),
         }
     }
 

@@ -12,6 +12,7 @@
 
 use crate::records::{RunRecord, RunStatus};
 use landslide_core::reference::{rel_error, Reference};
+use landslide_core::ParticleStore;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
@@ -257,8 +258,52 @@ pub fn markdown(
             );
         }
         md.push('\n');
+        for method in &methods {
+            if let Some(line) = skipped_line(&runs_of(records, case, method)) {
+                let _ = writeln!(md, "- **{method}** {line}");
+            }
+        }
+        md.push('\n');
     }
     md
+}
+
+/// What the finest run of a method left out: its skipped stages and terms, and the optional
+/// store columns it allocated (the rest were not), from its `summary.json`.
+fn skipped_line(runs: &[&RunRecord]) -> Option<String> {
+    let r = runs.iter().rev().find(|r| r.summary.is_some())?;
+    let s = r.summary.as_ref()?;
+    let skipped = if s.skipped.is_empty() {
+        "nothing skipped".to_string()
+    } else {
+        format!("skipped {}", s.skipped.join("; "))
+    };
+    let absent: Vec<&str> = ParticleStore::<2>::OPTIONAL_COLUMN_NAMES
+        .iter()
+        .copied()
+        .filter(|c| !s.allocated_columns.iter().any(|a| a == c))
+        .collect();
+    let columns = format!(
+        "optional store columns allocated: {}; not allocated: {}",
+        if s.allocated_columns.is_empty() {
+            "none".to_string()
+        } else {
+            s.allocated_columns.join(", ")
+        },
+        if absent.is_empty() {
+            "none".to_string()
+        } else {
+            absent.join(", ")
+        }
+    );
+    let bytes = match (s.store_heap_bytes, s.particles) {
+        (Some(b), Some(n)) if n > 0.0 => format!(", store {:.0} B a particle", b / n),
+        _ => String::new(),
+    };
+    Some(format!(
+        "at dp {}: {skipped}; {columns}{bytes}.",
+        fmt_opt(Some(r.dp), 3)
+    ))
 }
 
 #[cfg(test)]
@@ -286,6 +331,28 @@ mod tests {
                 ..Default::default()
             }),
         }
+    }
+
+    #[test]
+    fn skipped_line_names_the_finest_runs_skipped_terms_and_absent_columns() {
+        let mut coarse = rec("c", "sph", 2.0, 400.0, 1.0);
+        let mut fine = rec("c", "sph", 1.0, 400.0, 1.0);
+        if let Some(s) = coarse.summary.as_mut() {
+            s.skipped = vec!["coarse only".into()];
+        }
+        if let Some(s) = fine.summary.as_mut() {
+            s.skipped = vec!["slip/friction wall terms".into()];
+            s.allocated_columns = vec!["stress".into(), "plastic_state".into()];
+            s.store_heap_bytes = Some(20_000.0);
+        }
+        let line = skipped_line(&[&coarse, &fine]).unwrap();
+        assert!(
+            line.starts_with("at dp 1.000: skipped slip/friction wall terms;"),
+            "{line}"
+        );
+        assert!(line.contains("allocated: stress, plastic_state; not allocated: pore_pressure, water_velocity, deformation_gradient, affine"), "{line}");
+        // 100 particles at dp 1 (see `rec`): 20 000 B / 100.
+        assert!(line.ends_with("store 200 B a particle."), "{line}");
     }
 
     fn reference() -> Reference {

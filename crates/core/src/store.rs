@@ -145,6 +145,16 @@ impl<const D: usize> ParticleStore<D> {
         }
     }
 
+    /// Names of every optional column, in the order `allocated_optional_columns` lists them.
+    pub const OPTIONAL_COLUMN_NAMES: [&'static str; 6] = [
+        "stress",
+        "plastic_state",
+        "pore_pressure",
+        "water_velocity",
+        "deformation_gradient",
+        "affine",
+    ];
+
     /// Names of the optional columns that are allocated (reported in the run summary).
     pub fn allocated_optional_columns(&self) -> Vec<&'static str> {
         let mut out = Vec::new();
