@@ -414,9 +414,21 @@ pub mod mediterranean {
         pub domain: ([f64; 2], [f64; 2]),
     }
 
-    /// The idealised transect: plateau at −630 m, head scarp, slab parallel to a slope that
-    /// runs from −630 m to −690 m at `slope_deg`, sliding surface daylighting on the 1.1° base.
+    /// Length of the 1.1° base beyond the slope foot (m) in `mediterranean-2d`.
+    pub const BASE_LENGTH: f64 = 1100.0;
+    /// Length of the base in the L25 sweep's transects (m): through SPH three of its low-friction
+    /// runs (9, 12, 24) ran off the end of a 1100 m base at t = 77–87 s.
+    pub const SWEEP_BASE_LENGTH: f64 = 2500.0;
+
+    /// The idealised transect of `mediterranean-2d`.
     pub fn geometry(slope_deg: f64) -> Geometry {
+        geometry_with_base(slope_deg, BASE_LENGTH)
+    }
+
+    /// The idealised transect: plateau at −630 m, head scarp, slab parallel to a slope that
+    /// runs from −630 m to −690 m at `slope_deg`, sliding surface daylighting on the 1.1° base,
+    /// which runs `base_length` beyond the slope foot.
+    pub fn geometry_with_base(slope_deg: f64, base_length: f64) -> Geometry {
         let tv = THICKNESS / slope_deg.to_radians().cos();
         let drop = FOOT_DEPTH - TOP_DEPTH;
         let l = drop / tan_deg(slope_deg);
@@ -425,7 +437,7 @@ pub mod mediterranean {
         // Sliding surface z = −630 − tv − x tanθ meets the base line.
         let xd = (drop - tv - l * tb) / (ts - tb);
         let zd = base_z(xd);
-        let x_end = l + 1100.0;
+        let x_end = l + base_length;
         let terrain = vec![
             [-200.0, -TOP_DEPTH],
             [0.0, -TOP_DEPTH],
@@ -576,7 +588,7 @@ pub mod mediterranean {
         let slope_overrides: Vec<Value> = SLOPE
             .iter()
             .map(|&a| {
-                let g = geometry(a);
+                let g = geometry_with_base(a, SWEEP_BASE_LENGTH);
                 json!({
                     "bodies[0].shape.polygon.vertices": pts(&g.body),
                     "boundaries[0].geometry.polyline.points": pts(&g.terrain),

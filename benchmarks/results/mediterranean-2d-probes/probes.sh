@@ -5,7 +5,7 @@
 #   cargo build --release -p landslide-cli
 #   sh benchmarks/results/mediterranean-2d-probes/probes.sh [PATH/TO/landslide]   # from the repository root
 # Writes results.txt beside this file (one line per run: runout, P_A travel, peak mean speed,
-# plastic-strain-free energy numbers, stop reason); results.md is the table of the recorded run.
+# potential energy released, stop reason); results.md is the table of the recorded run.
 set -u
 BIN=${1:-target/release/landslide}
 HERE=$(dirname "$0")
@@ -31,3 +31,9 @@ for m in sph mpm; do
     run "$m-nodamping-dp$dp" "$m" "$dp" ".numerics.$m.damping=0.0"
   done
 done
+# MPM grid friction contact band (numerics.mpm.contact_distance, default 1 cell) at three resolutions
+for dp in 5 2.5 1.25; do
+  run "mpm-contact0-dp$dp" mpm "$dp" '.numerics.mpm.contact_distance=0.0'
+  run "mpm-contact0.5-dp$dp" mpm "$dp" '.numerics.mpm.contact_distance=0.5'
+done
+run mpm-default-dp1.25 mpm 1.25 '.'
