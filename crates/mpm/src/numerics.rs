@@ -112,6 +112,17 @@ pub struct MpmNumerics {
     /// and with no viscosity to damp it that motion grows (measured: water at rest in a
     /// no-slip tank, hydrostatic-2d, peak speed 0.36 m/s after 5 s against 0.11 without).
     pub volumetric_smoothing: Option<bool>,
+    /// Linear bulk-viscosity coefficient b1 of the volumetrically smoothed EOS materials: the
+    /// cell pressure gets `q = −b1 ρ0 c0 dx ε̇_v` with `ε̇_v` the cell's volumetric strain rate
+    /// (artificial bulk viscosity, von Neumann & Richtmyer 1950, Wilkins 1980 J. Comput. Phys.
+    /// 36; the linear term of Anura3D's bulk viscosity damping and of LS-DYNA's, whose default
+    /// is 0.06). Default 1.0; 0 switches it off. Only smoothed materials get it (other EOS
+    /// materials, e.g. water in a tank, and elastoplastic laws are unchanged). Why 1 and not
+    /// 0.06: c0 of a weakly compressible soil is numerical (10 × the free-fall speed), so its
+    /// acoustic modes carry no physics; measured on aso-bridge-2d (README), points at the
+    /// sparse front ring with J ± 4–6 % and pressures ± 10–40 MPa and are flung at up to
+    /// 109 m/s unless b1 ≳ 1 (b1 = 0.06 and 0.4 still blew up at dp 1.75).
+    pub bulk_viscosity: f64,
     /// Steps between reorderings of the particle store by grid cell (memory locality). Default 50.
     pub reorder_interval: usize,
 }
@@ -135,6 +146,7 @@ impl Default for MpmNumerics {
             no_slip_distance: 0.0,
             penetration_tolerance: 0.5,
             volumetric_smoothing: None,
+            bulk_viscosity: 1.0,
             reorder_interval: 50,
         }
     }
@@ -234,6 +246,15 @@ impl MpmNumerics {
                 format!(
                     "expected a positive multiple of dx, got {}",
                     self.penetration_tolerance
+                ),
+            );
+        }
+        if !(self.bulk_viscosity.is_finite() && self.bulk_viscosity >= 0.0) {
+            return bad(
+                "bulk_viscosity",
+                format!(
+                    "expected a non-negative coefficient, got {}",
+                    self.bulk_viscosity
                 ),
             );
         }

@@ -304,6 +304,12 @@ impl<const D: usize> Mpm<D> {
             })
             .collect();
         let smooth = smooth_mat.iter().any(|&b| b);
+        if smooth {
+            facts.insert("bulk_viscosity".into(), num.bulk_viscosity.into());
+            if num.bulk_viscosity == 0.0 {
+                skipped.push("bulk viscosity (numerics.mpm.bulk_viscosity = 0)".to_string());
+            }
+        }
         for (m, &on) in models.iter().zip(&smooth_mat) {
             if m.source == PressureSource::EquationOfState {
                 facts.insert(format!("volumetric_smoothing.{}", m.name), on.into());
@@ -904,6 +910,17 @@ impl<const D: usize> Mpm<D> {
     /// strain smoothing of Anura3D (paper 002's code). The cell is the grid cell, not the dual
     /// cell of the nearest node, whose mean misses the node-checkerboard (hourglass) mode.
     /// Sums run serially in point order, so results are thread-count independent.
+    ///
+    /// 3. artificial bulk viscosity (`numerics.mpm.bulk_viscosity` b1, default 1): the cell
+    ///    pressure gets `q = −b1 ρ0 c0 dx ε̇_v` with `ε̇_v = (ΔJ̄ − 1)/dt` the cell's volumetric
+    ///    strain rate (von Neumann & Richtmyer 1950; Wilkins 1980, J. Comput. Phys. 36; the
+    ///    linear term of Anura3D's bulk viscosity damping). The stored pressure includes q.
+    ///    Why: nothing else damps the volumetric modes of the weakly compressible soil (its
+    ///    viscosity is deviatoric, FLIP 0.999 keeps the particle velocities' null space), and
+    ///    at a sparse front (nodes with 10–25 % of a full node's mass) the ringing grew until
+    ///    points were flung (measured on aso-bridge-2d: J ± 4–6 %, p ± 10–40 MPa against
+    ///    0.5 MPa hydrostatic, point speeds swinging by 50 m/s in 20 steps, up to 109 m/s
+    ///    against the 68 m/s free fall from the crown; README).
     #[inline(never)]
     fn smoothed_pressure(&mut self, dt: f64) {
         let (inv, grid, stencils) = (self.inv_dx, &self.grid, &self.stencils);
@@ -948,12 +965,15 @@ impl<const D: usize> Mpm<D> {
             .par_iter_mut()
             .zip(st.density.par_iter_mut())
             .zip(st.pressure.par_iter_mut())
+            .zip(self.dj.par_iter_mut())
             .enumerate()
-            .for_each(|(p, ((vol, rho), pres))| {
+            .for_each(|(p, (((vol, rho), pres), dj))| {
                 let mm = &models[material[p] as usize];
                 if eos[material[p] as usize] {
                     let c = cell_sum[cell_of[p] as usize];
-                    *vol *= c[0] / c[1];
+                    // The cell's mean volume ratio of this step (read by the bulk viscosity).
+                    *dj = c[0] / c[1];
+                    *vol *= *dj;
                     *rho = mass[p] / *vol;
                     *pres = mm.eos.pressure(*rho, mm.rho0, mm.c0);
                 }
@@ -967,14 +987,22 @@ impl<const D: usize> Mpm<D> {
                 c[1] += st.volume[p];
             }
         }
+        // Artificial bulk viscosity on the cell's volumetric strain rate (one value per cell,
+        // like the pressure it is added to): q = −b1 ρ0 c0 dx ε̇_v, ε̇_v = (ΔJ̄ − 1)/dt.
+        let (b1, dx) = (self.num.bulk_viscosity, self.dx);
         st.pressure
             .par_iter_mut()
             .zip(st.material.par_iter())
             .zip(self.cell_of.par_iter())
-            .for_each(|((pres, &m), &cell)| {
+            .zip(self.dj.par_iter())
+            .for_each(|(((pres, &m), &cell), &dj)| {
                 if eos[m as usize] {
                     let c = sums[cell as usize];
                     *pres = c[0] / c[1];
+                    if b1 > 0.0 {
+                        let mm = &models[m as usize];
+                        *pres -= b1 * mm.rho0 * mm.c0 * dx * (dj - 1.0) / dt;
+                    }
                 }
             });
         self.cell_sum = sums;
@@ -1153,6 +1181,17 @@ impl<const D: usize> Solver<D> for Mpm<D> {
             .reduce(|| 0.0, f64::max);
         let c = self.models.iter().map(|m| m.wave_speed).fold(0.0, f64::max);
         let mut dt = self.num.cfl * self.dx / (c + vmax);
+        // With the linear bulk viscosity Q = b1 c0 the stable step of a smoothed EOS material is
+        // dx / (Q + √(Q² + c0²)) (Wilkins 1980; LS-DYNA theory manual, bulk viscosity): 0.41 dx/c0
+        // for b1 = 1, above the default cfl·dx/c0 = 0.3 dx/c0, so the default step is unchanged.
+        if self.smooth && self.num.bulk_viscosity > 0.0 {
+            let b1 = self.num.bulk_viscosity;
+            for (m, &on) in self.models.iter().zip(&self.smooth_mat) {
+                if on {
+                    dt = dt.min(self.dx / (m.c0 * (b1 + (1.0 + b1 * b1).sqrt())));
+                }
+            }
+        }
         for m in &self.models {
             if m.eta_max > 0.0 && m.eta_max.is_finite() {
                 dt = dt.min(self.num.viscous_cfl * m.rho0 * self.dx * self.dx / m.eta_max);
