@@ -8,6 +8,8 @@
 //! stress, but not hundreds of J/kg while it is alone), and the points they belong to.
 //! With ID: for every step with T0 ≤ t ≤ T1, that point's state and its stencil's nodes
 //! (mass relative to a full node ρ dx^D, f/m, interpolated and final velocities).
+//! With `BOX=x0,x1,z0,z1,T`: the points in that box at the first step at or after T (cell,
+//! pressure, velocity), to see how a sparse region's pressures and velocities scatter.
 //! The time stepping lands on the scene's output times like the driver does.
 
 use landslide_core::{parse_scene_str, seed_particles, AnyScene, SceneSource, Solver};
@@ -20,7 +22,10 @@ fn main() {
     let dp: f64 = a.get(2).and_then(|s| s.parse().ok()).expect("DP");
     let watch: Option<u32> = a.get(3).and_then(|s| s.parse().ok());
     let t0: f64 = a.get(4).and_then(|s| s.parse().ok()).unwrap_or(0.0);
-    let t1: f64 = a.get(5).and_then(|s| s.parse().ok()).unwrap_or(f64::INFINITY);
+    let t1: f64 = a
+        .get(5)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(f64::INFINITY);
     let text = std::fs::read_to_string(path).expect("read scene");
     let source = SceneSource::of_path(std::path::Path::new(path));
     let mut file = parse_scene_str(&text, &source).expect("parse");
@@ -82,12 +87,22 @@ fn main() {
                     })
                     .map(|p| {
                         let x = s.position[p];
-                        ((x[0] / dx).floor() as i64, (x[1] / dx).floor() as i64, s.pressure[p], s.velocity[p][0], s.velocity[p][1], s.id[p])
+                        (
+                            (x[0] / dx).floor() as i64,
+                            (x[1] / dx).floor() as i64,
+                            s.pressure[p],
+                            s.velocity[p][0],
+                            s.velocity[p][1],
+                            s.id[p],
+                        )
                     })
                     .collect();
                 rows.sort_by_key(|r| (r.1, r.0));
                 for r in rows {
-                    println!("cell ({:4},{:3}) p {:10.3e} v ({:7.2},{:7.2}) id {}", r.0, r.1, r.2, r.3, r.4, r.5);
+                    println!(
+                        "cell ({:4},{:3}) p {:10.3e} v ({:7.2},{:7.2}) id {}",
+                        r.0, r.1, r.2, r.3, r.4, r.5
+                    );
                 }
             }
         }

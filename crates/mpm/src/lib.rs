@@ -39,6 +39,12 @@
 //!    line (a staircase of held nodes whose interpolated velocity is not divergence-free)
 //!    locks the nearly incompressible layer on it: paper 001's Aso slab stopped within 2 s
 //!    (density ±3 %, pressure ±5 MPa against 60 kPa hydrostatic).
+//!    The smoothed materials' cell pressure also gets an artificial bulk viscosity
+//!    `q = −b1 ρ0 c0 dx ε̇_v` (`bulk_viscosity` b1, default 1; von Neumann & Richtmyer 1950,
+//!    Wilkins 1980; Anura3D's bulk viscosity damping): their c0 is numerical, nothing else damps
+//!    their volumetric modes, and without it points at the sparse front of aso-bridge-2d rang
+//!    (J ± 4–6 %, p ± 10–40 MPa) and were flung at up to 109 m/s (free fall from the crown:
+//!    68 m/s) and out of the domain. Stable step with it: `dx/(Q + √(Q² + c0²))`, `Q = b1 c0`.
 //! 9. move `x_p ← x_p + dt Σ N_ip v_i*`; points that end slightly behind a boundary are put back
 //!    on it, deeper ones (> `penetration_tolerance`·dx) stop the run (`StepError::Penetration`).
 //! 10. checks: a NaN, a non-positive volume or a point outside the scene domain stops the run
