@@ -1022,10 +1022,20 @@ mod tests {
                 assert!((v - p).abs() <= tol, "run {} factor {j}: {v} vs {p}", k + 1);
             }
         }
-        // Applying run 3 (the base values) reproduces the base scene except the name.
+        // Applying run 3 (the base values) reproduces the base scene except the name and the
+        // sweep's longer base (terrain polyline and domain), which ends SWEEP_BASE_LENGTH beyond
+        // the slope foot instead of BASE_LENGTH.
         let base = mediterranean::scene_2d();
         let mut run3 = sweep.apply_run(&base, 2).unwrap();
+        let pts = run3["boundaries"][0]["geometry"]["polyline"]["points"].clone();
+        let foot_x = (mediterranean::FOOT_DEPTH - mediterranean::TOP_DEPTH)
+            / tan_deg(mediterranean::SLOPE_DEG);
+        let last_x = pts.as_array().unwrap().last().unwrap()[0].as_f64().unwrap();
+        assert!((last_x - foot_x - mediterranean::SWEEP_BASE_LENGTH).abs() < 1e-3);
         run3["name"] = base["name"].clone();
+        run3["boundaries"][0]["geometry"]["polyline"]["points"] =
+            base["boundaries"][0]["geometry"]["polyline"]["points"].clone();
+        run3["domain"] = base["domain"].clone();
         assert_eq!(run3, base);
         // Run 12 (slope level 5, friction level 1) changes the geometry and the friction.
         let run12 = sweep.apply_run(&base, 11).unwrap();

@@ -527,14 +527,15 @@ impl<const D: usize> Monitor<D> {
 /// SPH water and HBP: energy growth) or the sweep reached 1, the largest factor either
 /// method accepts. `0.0` would mean no factor down to 0.05 held.
 ///
-/// Margins of the default factors: SPH 0.2 is 4.5× below water's 0.9, 4× below HBP's 0.8 and
-/// 3× below Drucker–Prager's 0.6; MPM 0.3 is 1.7× below water's 0.5 (where 0.3 already gains 6 % energy at the
+/// Margins of the default factors: SPH 0.2 is 4.5× below water's 0.9 and 4× below HBP's 0.8;
+/// MPM 0.3 is 1.7× below water's 0.5 (where 0.3 already gains 6 % energy at the
 /// wall impact, 0.5 gains 17 %). Measured with the solvers as of 2026-12-15 04:20 UTC, after
 /// that day's second SPH elastoplastic fix (wall pairs with the extrapolated stress tensor,
 /// constant volume, stress-free detached particles, α 0.1, smoothing every step, kernel
 /// correction only where det B ≥ 0.5), which took SPH Mohr–Coulomb from 0.2 to 1 and
 /// Drucker–Prager from 0.1 to 0.6; before the first fix of that day the SPH elastoplastic laws
-/// failed at every factor down to 0.05.
+/// failed at every factor down to 0.05. Rerun at 07:38 UTC after the traction-free stress
+/// smoothing and the MPM bulk viscosity: SPH Drucker–Prager 0.6 → 1, the rest unchanged.
 pub const MEASURED_STABLE_CFL: &[(&str, &str, f64)] = &[
     ("mpm", "newtonian", 0.5),
     ("mpm", "bingham", 1.0),
@@ -547,7 +548,7 @@ pub const MEASURED_STABLE_CFL: &[(&str, &str, f64)] = &[
     ("sph", "herschel_bulkley", 0.8),
     ("sph", "coulomb_yield", 1.0),
     ("sph", "mohr_coulomb", 1.0),
-    ("sph", "drucker_prager", 0.6),
+    ("sph", "drucker_prager", 1.0),
 ];
 
 /// The measured limit for `method` and `law`, if the suite measured one.
