@@ -181,6 +181,21 @@ impl Writer {
     }
 }
 
+/// The step to take with `remaining` seconds left to the next output time and a stable step
+/// `dt_stable`, and whether it lands on that time: the whole remainder when it fits (up to a
+/// rounding of 1e-12), half of it when less than two stable steps remain (so the last step
+/// before an output is never a sliver), else the stable step. Diagnostic examples use it to
+/// reproduce a run step for step.
+pub fn step_towards(remaining: f64, dt_stable: f64) -> (f64, bool) {
+    if remaining <= dt_stable * (1.0 + 1e-12) {
+        (remaining, true)
+    } else if remaining < 2.0 * dt_stable {
+        (0.5 * remaining, false)
+    } else {
+        (dt_stable, false)
+    }
+}
+
 /// Run `solver` on `scene` to a stop, writing the run folder `options.out_dir`.
 ///
 /// Returns the summary (also written as `summary.json`); a blow-up is not an `Err` but a
@@ -288,14 +303,7 @@ pub fn run<const D: usize>(
         if end - target <= eps {
             target = end;
         }
-        let remaining = target - t;
-        let (dt, lands) = if remaining <= dt_stable * (1.0 + 1e-12) {
-            (remaining, true)
-        } else if remaining < 2.0 * dt_stable {
-            (0.5 * remaining, false)
-        } else {
-            (dt_stable, false)
-        };
+        let (dt, lands) = step_towards(target - t, dt_stable);
         let ts = Instant::now();
         let result = solver.step(dt);
         step_wall += ts.elapsed().as_secs_f64();
@@ -592,6 +600,15 @@ mod tests {
     use crate::solver::{MethodReport, StepError};
     use crate::store::Phase;
     use nalgebra::Vector2;
+
+    #[test]
+    fn step_towards_lands_on_the_output_time_without_slivers() {
+        // Whole remainder when it fits, half of it when 1–2 stable steps remain, else dt.
+        assert_eq!(step_towards(0.5, 1.0), (0.5, true));
+        assert_eq!(step_towards(1.0 + 1e-13, 1.0), (1.0 + 1e-13, true));
+        assert_eq!(step_towards(1.5, 1.0), (0.75, false));
+        assert_eq!(step_towards(3.0, 1.0), (1.0, false));
+    }
 
     /// Particles moving with `v(t) = v0·max(1 − t/t_stop, 0)` along x (uniform deceleration
     /// to rest at `t_stop`), integrated exactly: x(t) = x0 + v0·(t − t²/(2 t_stop)) until

@@ -12,6 +12,7 @@
 //! pressure, velocity), to see how a sparse region's pressures and velocities scatter.
 //! The time stepping lands on the scene's output times like the driver does.
 
+use landslide_core::driver::step_towards;
 use landslide_core::{parse_scene_str, seed_particles, AnyScene, SceneSource, Solver};
 use landslide_mpm::shape::Shape1;
 use landslide_mpm::{Mpm, ShapeKind};
@@ -46,14 +47,7 @@ fn main() {
     while t < scene.end_time - 1e-9 {
         let target = (next_out as f64 * interval).min(scene.end_time);
         let dts = mpm.stable_dt();
-        let rem = target - t;
-        let (dt, lands) = if rem <= dts * (1.0 + 1e-12) {
-            (rem, true)
-        } else if rem < 2.0 * dts {
-            (0.5 * rem, false)
-        } else {
-            (dts, false)
-        };
+        let (dt, lands) = step_towards(target - t, dts);
         let res = mpm.step(dt);
         step += 1;
         t = if lands { target } else { t + dt };

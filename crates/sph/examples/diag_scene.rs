@@ -6,6 +6,7 @@
 //! Steps land on the scene's output times as `landslide run` does, so a run is reproduced step
 //! for step.
 
+use landslide_core::driver::step_towards;
 use landslide_core::{parse_scene_str, seed_particles, Phase, SceneSource, Solver};
 use landslide_sph::Sph;
 
@@ -37,16 +38,9 @@ fn main() {
     let mut next_output = 1.0;
     let mut t = 0.0;
     for k in 0..steps {
-        // Same landing rule as the driver (landslide_core::driver::run).
+        // Same landing rule as the driver.
         let dt_stable = s.stable_dt();
-        let remaining = next_output * interval - t;
-        let (dt, lands) = if remaining <= dt_stable * (1.0 + 1e-12) {
-            (remaining, true)
-        } else if remaining < 2.0 * dt_stable {
-            (0.5 * remaining, false)
-        } else {
-            (dt_stable, false)
-        };
+        let (dt, lands) = step_towards(next_output * interval - t, dt_stable);
         if let Err(e) = s.step(dt) {
             println!("step {k}: {e}");
             break;
