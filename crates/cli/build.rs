@@ -5,7 +5,44 @@
 
 use std::path::PathBuf;
 
+/// The commit the binary is built from (checkpoints name it: only the same program resumes a
+/// run bit for bit), or "unknown commit" outside a git checkout.
+fn commit() -> String {
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    match git(&["rev-parse", "--short=12", "HEAD"]) {
+        Some(c) => {
+            let dirty = git(&["status", "--porcelain", "--untracked-files=no"])
+                .is_some_and(|s| !s.is_empty());
+            if dirty {
+                format!("{c}, modified")
+            } else {
+                c
+            }
+        }
+        None => "unknown commit".into(),
+    }
+}
+
 fn main() {
+    println!("cargo:rustc-env=LANDSLIDE_COMMIT={}", commit());
+    // A new commit re-runs this script (the HEAD file and the ref it names change).
+    let manifest_dir =
+        PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR"));
+    let git_dir = manifest_dir.join("../../.git");
+    println!("cargo:rerun-if-changed={}", git_dir.join("HEAD").display());
+    if let Ok(head) = std::fs::read_to_string(git_dir.join("HEAD")) {
+        if let Some(r) = head.trim().strip_prefix("ref: ") {
+            println!("cargo:rerun-if-changed={}", git_dir.join(r).display());
+        }
+    }
+    println!("cargo:rerun-if-changed={}", git_dir.join("index").display());
     let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR"));
     let cases = manifest.join("../../benchmarks/cases");
     // Cargo rescans a directory given here for any change inside it (added/edited/removed files).

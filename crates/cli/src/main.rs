@@ -49,6 +49,9 @@ struct Cli {
 enum Command {
     /// Run a scene file (or a shipped case by name) and write a run folder.
     Run(run::RunArgs),
+    /// Continue a run from its checkpoint (RUN_DIR/checkpoint.bin): the same numbers as if it
+    /// had never stopped.
+    Resume(run::ResumeArgs),
     /// Check a scene without running it: the file, both methods' numerics, the particle count
     /// and each method's memory estimate (exit 0 when it would run, 2 otherwise).
     Check(run::CheckArgs),
@@ -98,6 +101,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => run::check(&args),
+        Command::Resume(args) => run::resume(&args),
         Command::Cases => {
             list_cases();
             Ok(ExitCode::SUCCESS)

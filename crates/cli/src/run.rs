@@ -4,8 +4,9 @@ use crate::plot::{draw_run_plots, Particles};
 use crate::progress::Reporter;
 use crate::{cases, CliError};
 use clap::{Args, ValueEnum};
+use landslide_core::checkpoint::Checkpoint;
 use landslide_core::cost::{check_outputs, check_steps, Limits, MemoryEstimate};
-use landslide_core::driver::{self, DriverError, RunOptions};
+use landslide_core::driver::{self, restore_solver, Control, DriverError, Identity, RunOptions};
 use landslide_core::output::lock::{LockError, RunLock};
 use landslide_core::output::summary::{RunSummary, StopKind};
 use landslide_core::output::vtk::{read_snapshot, Collection};
@@ -61,6 +62,129 @@ pub struct RunArgs {
     /// machine's limits (by default such a scene is refused before anything is allocated).
     #[arg(long)]
     pub allow_large: bool,
+    /// Write a checkpoint (RUN_DIR/checkpoint.bin, replaced each time) at the first output
+    /// time after every S simulated seconds [default: a tenth of the end time; 0: none]. A
+    /// signal always writes one; `landslide resume RUN_DIR` continues from it.
+    #[arg(long, value_name = "S")]
+    pub checkpoint_every: Option<f64>,
+}
+
+/// `landslide resume RUN_DIR`: continue a run from its checkpoint.
+#[derive(Args, Debug)]
+pub struct ResumeArgs {
+    /// The run folder (holds checkpoint.bin).
+    pub run_dir: PathBuf,
+    /// Worker threads [default: all cores]; results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// As `run --checkpoint-every` (default: as the run had).
+    #[arg(long, value_name = "S")]
+    pub checkpoint_every: Option<f64>,
+    /// As `run --allow-large`.
+    #[arg(long)]
+    pub allow_large: bool,
+}
+
+/// The program's identity in checkpoints: version and the commit it was built from.
+pub fn build_id() -> String {
+    format!(
+        "landslide {} ({})",
+        env!("CARGO_PKG_VERSION"),
+        env!("LANDSLIDE_COMMIT")
+    )
+}
+
+/// The scene's text with `--dp` / `--end-time` applied (a checkpoint records the scene as it
+/// ran); the text as it is when it is not a JSON object.
+fn with_overrides(text: &str, dp: Option<f64>, end_time: Option<f64>) -> String {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let Ok(mut v) = serde_json::from_str::<serde_json::Value>(text) else {
+        return text.to_string();
+    };
+    if let Some(o) = v.as_object_mut() {
+        if let Some(dp) = dp {
+            o.insert("dp".into(), serde_json::json!(dp));
+        }
+        if let Some(t) = end_time {
+            o.insert("end_time".into(), serde_json::json!(t));
+        }
+    }
+    v.to_string()
+}
+
+/// `landslide resume RUN_DIR`.
+pub fn resume(args: &ResumeArgs) -> Result<ExitCode, CliError> {
+    let path = args.run_dir.join(landslide_core::checkpoint::FILE);
+    if !path.is_file() {
+        return Err(CliError::Input(format!(
+            "{}: no checkpoint there (a run writes one with --checkpoint-every, and on Ctrl-C)",
+            path.display()
+        )));
+    }
+    let c = Checkpoint::read(&path).map_err(CliError::Input)?;
+    if c.header.build != build_id() {
+        return Err(CliError::Input(format!(
+            "{}: written by {}, this is {}: only the same program continues a run bit for bit",
+            path.display(),
+            c.header.build,
+            build_id()
+        )));
+    }
+    if let Some(n) = args.threads {
+        if n == 0 {
+            return Err(CliError::Input("--threads: expected at least 1".into()));
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| CliError::Input(format!("--threads: {e}")))?;
+    }
+    let source = SceneSource::new(c.header.scene_label.clone(), cases::base_dir());
+    let file = parse_scene_str(&c.header.scene_text, &source).map_err(input)?;
+    let method = match c.header.method.as_str() {
+        "sph" => Method::Sph,
+        "mpm" => Method::Mpm,
+        m => {
+            return Err(CliError::Input(format!(
+                "{}: unknown method {m}",
+                path.display()
+            )))
+        }
+    };
+    let spec = RunSpec {
+        method,
+        no_vtk: !c.header.write_vtk,
+        quiet: false,
+        allow_large: args.allow_large,
+        checkpoint_every: args.checkpoint_every,
+    };
+    crate::interrupt::install()
+        .map_err(|e| CliError::Output(format!("cannot install the signal handlers: {e}")))?;
+    eprintln!(
+        "resuming {} at t = {} s (step {})",
+        args.run_dir.display(),
+        c.header.driver.time.0,
+        c.header.driver.steps
+    );
+    let text = c.header.scene_text.clone();
+    let summary = match file.dimension {
+        2 => run_scene::<2>(
+            &file.validate::<2>(&source).map_err(input)?,
+            &text,
+            &spec,
+            &args.run_dir,
+            Some(&c),
+        ),
+        3 => run_scene::<3>(
+            &file.validate::<3>(&source).map_err(input)?,
+            &text,
+            &spec,
+            &args.run_dir,
+            Some(&c),
+        ),
+        d => Err(CliError::Input(format!("dimension {d}"))),
+    }?;
+    finish(&summary, &args.run_dir)
 }
 
 fn input(e: SceneError) -> CliError {
@@ -103,15 +227,27 @@ fn input_with_flags(e: SceneError, dp: Option<f64>, end_time: Option<f64>) -> Cl
 
 /// Read the scene: an existing path, else a shipped case (labelled by its name in errors).
 fn load(arg: &str) -> Result<(SceneFile, SceneSource), CliError> {
+    load_with_text(arg).map(|(f, s, _)| (f, s))
+}
+
+/// [`load`], with the scene's JSON text (what a checkpoint records as the scene that ran).
+fn load_with_text(arg: &str) -> Result<(SceneFile, SceneSource, String), CliError> {
     let path = Path::new(arg);
     if path.exists() {
-        return read_scene_file(path).map_err(input);
+        let (file, source) = read_scene_file(path).map_err(input)?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+        return Ok((file, source, text));
     }
     match cases::find(arg) {
         Some(case) => {
             let label = format!("{}.json (shipped case)", case.name);
             let source = SceneSource::new(label, cases::base_dir());
-            Ok((parse_scene_str(case.text, &source).map_err(input)?, source))
+            Ok((
+                parse_scene_str(case.text, &source).map_err(input)?,
+                source,
+                case.text.to_string(),
+            ))
         }
         None => Err(CliError::Input(format!(
             "{arg}: no such scene file, and no shipped case of that name (cases: {})",
@@ -122,7 +258,15 @@ fn load(arg: &str) -> Result<(SceneFile, SceneSource), CliError> {
 
 pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     check_overrides(args.dp, args.end_time)?;
-    let (mut file, source) = load(&args.scene)?;
+    if let Some(c) = args.checkpoint_every {
+        if !(c.is_finite() && c >= 0.0) {
+            return Err(CliError::Input(format!(
+                "--checkpoint-every: expected seconds ≥ 0 (0: none), got {}",
+                landslide_core::scene::compact_number(c)
+            )));
+        }
+    }
+    let (mut file, source, text) = load_with_text(&args.scene)?;
     // Overrides are applied before validation, so they are checked like the file's values.
     if let Some(dp) = args.dp {
         file.dp = dp;
@@ -130,6 +274,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     if let Some(t) = args.end_time {
         file.end_time = t;
     }
+    let text = with_overrides(&text, args.dp, args.end_time);
     if let Some(n) = args.threads {
         if n == 0 {
             return Err(CliError::Input("--threads: expected at least 1".into()));
@@ -147,19 +292,29 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         no_vtk: args.no_vtk,
         quiet: false,
         allow_large: args.allow_large,
+        checkpoint_every: args.checkpoint_every,
     };
     crate::interrupt::install()
         .map_err(|e| CliError::Output(format!("cannot install the signal handlers: {e}")))?;
-    let summary = run_file(&file, &source, &spec, &out).map_err(|e| match e {
+    let summary = run_file(&file, &source, &text, &spec, &out).map_err(|e| match e {
         CliError::Scene(e) => input_with_flags(e, args.dp, args.end_time),
         other => other,
     })?;
-    print_summary(&summary, &out);
+    finish(&summary, &out)
+}
+
+/// Print the summary and map the stop to the exit code (shared by `run` and `resume`).
+fn finish(summary: &RunSummary, out: &Path) -> Result<ExitCode, CliError> {
+    print_summary(summary, out);
     if let (StopKind::Interrupted, Some(sig)) = (summary.stopped_by, crate::interrupt::signal()) {
+        let how = if out.join(landslide_core::checkpoint::FILE).is_file() {
+            format!("continue with: landslide resume {}", out.display())
+        } else {
+            format!("outputs so far are in {}", out.display())
+        };
         eprintln!(
-            "interrupted at t = {:.6} s; summary.json, series.csv and the plots are in {}",
-            summary.simulated_time_s,
-            out.display()
+            "interrupted at t = {:.6} s; summary.json, series.csv and the plots are written; {how}",
+            summary.simulated_time_s
         );
         return Ok(ExitCode::from((128 + sig) as u8));
     }
@@ -263,6 +418,9 @@ fn check_scene<const D: usize>(scene: &Scene<D>, args: &CheckArgs) -> Result<(),
     Ok(())
 }
 
+/// Checkpoints a run writes by default over its end time.
+const DEFAULT_CHECKPOINTS: f64 = 10.0;
+
 /// How one scene is run into a folder (shared by `run` and `sweep`).
 #[derive(Clone, Copy, Debug)]
 pub struct RunSpec {
@@ -273,6 +431,8 @@ pub struct RunSpec {
     pub quiet: bool,
     /// Lift the machine's cost limits (`--allow-large`).
     pub allow_large: bool,
+    /// Simulated seconds between checkpoints (None: a tenth of the end time; 0: none).
+    pub checkpoint_every: Option<f64>,
 }
 
 impl RunSpec {
@@ -290,12 +450,25 @@ impl RunSpec {
 pub fn run_file(
     file: &SceneFile,
     source: &SceneSource,
+    text: &str,
     spec: &RunSpec,
     out: &Path,
 ) -> Result<RunSummary, CliError> {
     match file.dimension {
-        2 => run_scene::<2>(&file.validate::<2>(source).map_err(input)?, spec, out),
-        3 => run_scene::<3>(&file.validate::<3>(source).map_err(input)?, spec, out),
+        2 => run_scene::<2>(
+            &file.validate::<2>(source).map_err(input)?,
+            text,
+            spec,
+            out,
+            None,
+        ),
+        3 => run_scene::<3>(
+            &file.validate::<3>(source).map_err(input)?,
+            text,
+            spec,
+            out,
+            None,
+        ),
         d => Err(CliError::Input(format!(
             "{}: dimension: expected 2 or 3, got {d}",
             source.label
@@ -358,8 +531,10 @@ fn build_solver<const D: usize>(
 
 fn run_scene<const D: usize>(
     scene: &Scene<D>,
+    text: &str,
     spec: &RunSpec,
     out: &Path,
+    resume: Option<&Checkpoint>,
 ) -> Result<RunSummary, CliError> {
     let (_lock, warning) = RunLock::acquire(out).map_err(|e| match e {
         LockError::Busy { .. } => CliError::Input(e.to_string()),
@@ -369,18 +544,30 @@ fn run_scene<const D: usize>(
         eprintln!("warning: {w}");
     }
     let mut solver = build_solver(scene, spec)?;
+    if let Some(c) = resume {
+        restore_solver(solver.as_mut(), c)
+            .map_err(|e| CliError::Input(format!("{}: {e}", out.display())))?;
+    }
     let options = RunOptions {
         out_dir: out.to_path_buf(),
         write_vtk: scene.output.vtk && !spec.no_vtk,
     };
+    let identity = Identity {
+        build: build_id(),
+        scene_text: text.to_string(),
+        scene_label: scene.file_label.clone(),
+    };
+    let control = Control {
+        interrupt: crate::interrupt::flag(),
+        checkpoint_every: Some(
+            spec.checkpoint_every
+                .unwrap_or(scene.end_time / DEFAULT_CHECKPOINTS),
+        ),
+        identity: Some(&identity),
+        resume,
+    };
     let result = if spec.quiet {
-        driver::run_until(
-            scene,
-            solver.as_mut(),
-            &options,
-            &mut |_| {},
-            crate::interrupt::flag(),
-        )
+        driver::run_controlled(scene, solver.as_mut(), &options, &mut |_| {}, &control)
     } else {
         eprintln!(
             "landslide: {} ({}, {}D): {} particles, end time {} s -> {}",
@@ -392,12 +579,12 @@ fn run_scene<const D: usize>(
             out.display()
         );
         let mut reporter = Reporter::new();
-        let result = driver::run_until(
+        let result = driver::run_controlled(
             scene,
             solver.as_mut(),
             &options,
             &mut |p| reporter.update(p),
-            crate::interrupt::flag(),
+            &control,
         );
         reporter.finish();
         result

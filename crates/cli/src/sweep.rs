@@ -428,6 +428,7 @@ fn run_sweep(args: &SweepArgs) -> Result<ExitCode, CliError> {
         no_vtk: args.no_vtk,
         quiet: true,
         allow_large: args.allow_large,
+        checkpoint_every: None,
     };
     crate::interrupt::install()
         .map_err(|e| CliError::Output(format!("cannot install the signal handlers: {e}")))?;
@@ -527,7 +528,8 @@ fn one_run(
         particles: None,
         steps: None,
     };
-    match run_file(file, source, spec, &dir) {
+    let text = value.to_string();
+    match run_file(file, source, &text, spec, &dir) {
         Ok(s) => {
             row.status = match s.stopped_by {
                 StopKind::Interrupted => "interrupted",

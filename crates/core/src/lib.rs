@@ -29,9 +29,11 @@
 //! neighbour     cell-list neighbour search
 //! stages        StageClock: the timing rule of the methods' stage plans
 //! damping       Cundall local damping
+//! checkpoint    the checkpoint file: store columns, method state, driver state, identity
 //! ```
 
 pub mod asc;
+pub mod checkpoint;
 pub mod columns;
 pub mod cost;
 pub mod damping;

@@ -503,6 +503,87 @@ impl<const D: usize> Probes<D> {
         s
     }
 
+    /// The running values a checkpoint keeps.
+    pub fn state(&self) -> crate::checkpoint::ProbeState {
+        use crate::checkpoint::Bits;
+        let ext = |e: Option<crate::waves::Extreme>| {
+            e.map(|e| (Bits(e.eta_m), Bits(e.x_m), Bits(e.time_s)))
+        };
+        let (profiles, crest, trough) = match &self.free_surface {
+            Some(f) => f.state(),
+            None => (Vec::new(), None, None),
+        };
+        crate::checkpoint::ProbeState {
+            initial_front: self.initial_front_m.map(Bits),
+            peak_speed: Bits(self.peak_speed_m_s),
+            peak_speed_time: Bits(self.peak_speed_time_s),
+            peak_particle_speed: Bits(self.peak_particle_speed_m_s),
+            peak_particle_speed_time: Bits(self.peak_particle_speed_time_s),
+            peak_kinetic_energy: Bits(self.peak_kinetic_energy_j),
+            last_moving_time: Bits(self.last_moving_time_s),
+            moving_at_last_observation: self.moving_at_last_observation,
+            tracked: self
+                .tracked
+                .iter()
+                .map(|t| (Bits(t.peak_speed_m_s), Bits(t.peak_speed_time_s)))
+                .collect(),
+            gauges: self
+                .gauges
+                .iter()
+                .map(|g| (g.max_elevation_m.map(Bits), Bits(g.max_elevation_time_s)))
+                .collect(),
+            free_surface_profiles: profiles
+                .into_iter()
+                .map(|(t, p)| (Bits(t), p.into_iter().map(|e| e.map(Bits)).collect()))
+                .collect(),
+            crest: ext(crest),
+            trough: ext(trough),
+        }
+    }
+
+    /// Restore what [`Probes::state`] gave (the probes of the same scene).
+    pub fn restore(&mut self, s: &crate::checkpoint::ProbeState) -> Result<(), String> {
+        if s.tracked.len() != self.tracked.len() || s.gauges.len() != self.gauges.len() {
+            return Err("the checkpoint's probes are not this scene's".into());
+        }
+        self.initial_front_m = s.initial_front.map(|b| b.0);
+        self.peak_speed_m_s = s.peak_speed.0;
+        self.peak_speed_time_s = s.peak_speed_time.0;
+        self.peak_particle_speed_m_s = s.peak_particle_speed.0;
+        self.peak_particle_speed_time_s = s.peak_particle_speed_time.0;
+        self.peak_kinetic_energy_j = s.peak_kinetic_energy.0;
+        self.last_moving_time_s = s.last_moving_time.0;
+        self.moving_at_last_observation = s.moving_at_last_observation;
+        for (t, (v, at)) in self.tracked.iter_mut().zip(&s.tracked) {
+            t.peak_speed_m_s = v.0;
+            t.peak_speed_time_s = at.0;
+        }
+        for (g, (v, at)) in self.gauges.iter_mut().zip(&s.gauges) {
+            g.max_elevation_m = v.map(|b| b.0);
+            g.max_elevation_time_s = at.0;
+        }
+        let ext = |e: &Option<(
+            crate::checkpoint::Bits,
+            crate::checkpoint::Bits,
+            crate::checkpoint::Bits,
+        )>| {
+            e.map(|(eta, x, t)| crate::waves::Extreme {
+                eta_m: eta.0,
+                x_m: x.0,
+                time_s: t.0,
+            })
+        };
+        if let Some(f) = &mut self.free_surface {
+            let profiles = s
+                .free_surface_profiles
+                .iter()
+                .map(|(t, p)| (t.0, p.iter().map(|e| e.map(|b| b.0)).collect()))
+                .collect();
+            f.restore(profiles, ext(&s.crest), ext(&s.trough))?;
+        }
+        Ok(())
+    }
+
     /// At an output time: the output-time measures (the free surface). Returns whether a
     /// free-surface profile was kept (`free_surface.csv` must be rewritten).
     pub fn observe_output(&mut self, store: &ParticleStore<D>, time: f64, eps: f64) -> bool {

@@ -1,5 +1,6 @@
 //! The seam between the driver and a discretisation (SPH, MPM).
 
+use crate::checkpoint::{StateReader, StateWriter};
 use crate::health::{HealthIssue, HealthLimits};
 use crate::store::ParticleStore;
 use thiserror::Error;
@@ -66,5 +67,20 @@ pub trait Solver<const D: usize>: Send {
     /// gradient, a grid quantity): `Some` stops the run with the issue's one-line reason.
     fn health(&self) -> Option<HealthIssue> {
         None
+    }
+    /// The store, for a checkpoint's restore to write every column back (`None`: this method
+    /// cannot be checkpointed).
+    fn store_mut(&mut self) -> Option<&mut ParticleStore<D>> {
+        None
+    }
+    /// Write everything a step reads that is not in the store (integrator history, neighbour
+    /// list state, step counters), so that a run restored from it continues bit for bit.
+    fn save_state(&self, _out: &mut StateWriter) -> Result<(), String> {
+        Err(format!("{} runs cannot be checkpointed yet", self.method()))
+    }
+    /// Read what [`Solver::save_state`] wrote, after the store's columns were restored, and
+    /// rebuild whatever the method derives from the store.
+    fn restore_state(&mut self, _input: &mut StateReader<'_>) -> Result<(), String> {
+        Err(format!("{} runs cannot be resumed yet", self.method()))
     }
 }

@@ -17,6 +17,9 @@ use crate::scene::{Scene, SceneError};
 use crate::store::{ParticleStore, Phase};
 use serde::{Deserialize, Serialize};
 
+/// One profile: its time and η per bin (None where the bin holds no water).
+pub type Profile = (f64, Vec<Option<f64>>);
+
 /// One extreme of the free surface.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Extreme {
@@ -52,7 +55,7 @@ pub struct FreeSurface {
     dp: f64,
     /// Requested profile times, sorted, and the profiles recorded so far (t = 0 first).
     requested: Vec<f64>,
-    profiles: Vec<(f64, Vec<Option<f64>>)>,
+    profiles: Vec<Profile>,
     crest: Option<Extreme>,
     trough: Option<Extreme>,
 }
@@ -84,10 +87,11 @@ impl FreeSurface {
             ));
         }
         let bin = spec.bin.unwrap_or(2.0 * scene.dp);
+        // Defaults from the initial positions (the same whether the run starts or resumes).
         let [x_min, x_max] = match spec.x_range {
             Some(r) => r,
             None => {
-                let xs = water.iter().map(|&i| store.position[i][0]);
+                let xs = water.iter().map(|&i| store.initial_position[i][0]);
                 let lo = xs.clone().fold(f64::INFINITY, f64::min);
                 let hi = xs.fold(f64::NEG_INFINITY, f64::max);
                 [lo - 0.5 * scene.dp, hi + 0.5 * scene.dp]
@@ -96,7 +100,7 @@ impl FreeSurface {
         let bins = ((x_max - x_min) / bin).ceil().max(1.0) as usize;
         let line_y = (D == 3).then(|| {
             let y = spec.line_y.unwrap_or_else(|| {
-                let ys = water.iter().map(|&i| store.position[i][1]);
+                let ys = water.iter().map(|&i| store.initial_position[i][1]);
                 let lo = ys.clone().fold(f64::INFINITY, f64::min);
                 let hi = ys.fold(f64::NEG_INFINITY, f64::max);
                 0.5 * (lo + hi)
@@ -200,13 +204,37 @@ impl FreeSurface {
         }
     }
 
+    /// The profiles, crest and trough, for a checkpoint.
+    pub fn state(&self) -> (Vec<Profile>, Option<Extreme>, Option<Extreme>) {
+        (self.profiles.clone(), self.crest, self.trough)
+    }
+
+    /// Restore what [`FreeSurface::state`] gave.
+    pub fn restore(
+        &mut self,
+        profiles: Vec<Profile>,
+        crest: Option<Extreme>,
+        trough: Option<Extreme>,
+    ) -> Result<(), String> {
+        if profiles.iter().any(|(_, p)| p.len() != self.bins) {
+            return Err(format!(
+                "free-surface profiles of another bin count (not {})",
+                self.bins
+            ));
+        }
+        self.profiles = profiles;
+        self.crest = crest;
+        self.trough = trough;
+        Ok(())
+    }
+
     /// Number of bins.
     pub fn bins(&self) -> usize {
         self.bins
     }
 
     /// The profiles kept so far: (time, η per bin), t = 0 first.
-    pub fn profiles(&self) -> &[(f64, Vec<Option<f64>>)] {
+    pub fn profiles(&self) -> &[Profile] {
         &self.profiles
     }
 }

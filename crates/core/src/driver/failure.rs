@@ -88,6 +88,11 @@ impl StepFloor {
         }
     }
 
+    /// The initial stable step (a checkpoint keeps it: the floor stays relative to it).
+    pub(super) fn dt0(&self) -> f64 {
+        self.dt0
+    }
+
     /// Why the initial stable step cannot start a run, if it cannot.
     pub(super) fn initial_problem(&self) -> Option<String> {
         let dt0 = self.dt0;

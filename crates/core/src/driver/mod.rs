@@ -31,6 +31,7 @@
 //! detector), `failure.rs` (the failure checks and the one failure path); the outputs are
 //! written by [`crate::output`] (the writer, `energy.csv`, the summary's assembly).
 
+mod checkpoints;
 mod failure;
 mod rest;
 mod schedule;
@@ -43,6 +44,7 @@ use crate::output::{deposit, OutputError, RunFolder};
 use crate::probes::{Probes, Sample};
 use crate::scene::{Scene, SceneError};
 use crate::solver::Solver;
+use checkpoints::{write_checkpoint, CheckpointClock, LoopState};
 use failure::{health_issue, record_failure, Outcome, StepFloor};
 use rest::RestDetector;
 use schedule::OutputSchedule;
@@ -50,6 +52,7 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
+pub use checkpoints::{restore_solver, Control, Identity};
 pub use schedule::step_towards;
 
 /// A stable step below this fraction of the initial stable step is a blow-up.
@@ -136,30 +139,92 @@ pub fn run_until<const D: usize>(
     progress: &mut dyn FnMut(&Progress),
     interrupt: &AtomicUsize,
 ) -> Result<RunSummary, DriverError> {
+    let control = Control {
+        interrupt,
+        checkpoint_every: None,
+        identity: None,
+        resume: None,
+    };
+    run_controlled(scene, solver, options, progress, &control)
+}
+
+/// [`run`] under `control`: interruption, periodic checkpoints, resuming from a checkpoint
+/// (the solver already restored with [`restore_solver`], the run folder the checkpoint's).
+/// A resumed run continues exactly where the checkpoint was written: the same steps, rows
+/// and summary numbers as the run would have had without the break.
+pub fn run_controlled<const D: usize>(
+    scene: &Scene<D>,
+    solver: &mut dyn Solver<D>,
+    options: &RunOptions,
+    progress: &mut dyn FnMut(&Progress),
+    control: &Control<'_>,
+) -> Result<RunSummary, DriverError> {
     let started = Instant::now();
-    let folder = RunFolder::create(&options.out_dir, options.write_vtk)?;
+    let resume = control.resume.map(|c| &c.header.driver);
+    let folder = match resume {
+        Some(_) => RunFolder::reopen(&options.out_dir, options.write_vtk)?,
+        None => RunFolder::create(&options.out_dir, options.write_vtk)?,
+    };
     let mut probes = Probes::new(scene, solver.store())?;
     let title = format!("{} ({})", scene.name, solver.method());
-    let mut writer = Writer::create(folder, &probes, options.write_vtk, title)?;
+    let mut writer = match resume {
+        Some(d) => Writer::resume(folder, &probes, options.write_vtk, title, d)?,
+        None => Writer::create(folder, &probes, options.write_vtk, title)?,
+    };
     let mut schedule = OutputSchedule::new(scene.end_time, scene.output.interval)
         .with_landings(probes.landing_times());
     let mut rest = RestDetector::new(&scene.rest);
     let mut steps = StepStats::default();
-    for w in cfl_warnings(scene, solver.method()) {
-        eprintln!("warning: {w}");
+    if resume.is_none() {
+        for w in cfl_warnings(scene, solver.method()) {
+            eprintln!("warning: {w}");
+        }
     }
 
-    // The initial state: an output, a health check, the stable step later ones are held to.
+    // The initial state: an output, a health check, the stable step later ones are held to
+    // (or, resuming, all of that as the checkpoint holds it).
     let mut t = 0.0;
     let mut monitor = Monitor::new(scene, solver.store(), solver.health_limits());
-    let mut energy_log = EnergyLog::create(options.out_dir.join(ENERGY_FILE))?;
-    let mut sample = probes.observe(solver.store(), t);
-    writer.output(solver.store(), &probes, &sample, 0.0)?;
-    writer.free_surface(&probes)?;
-    let initial_issue = health_issue(&mut monitor, scene, &*solver);
-    energy_log.row(&monitor, solver.store(), t, steps.count)?;
-    let floor = StepFloor::new(solver.stable_dt(), scene.end_time);
-
+    let energy_path = options.out_dir.join(ENERGY_FILE);
+    let (mut energy_log, mut sample, initial_issue, floor, prior_wall) = match resume {
+        None => {
+            let mut energy_log = EnergyLog::create(energy_path)?;
+            let sample = probes.observe(solver.store(), t);
+            writer.output(solver.store(), &probes, &sample, 0.0)?;
+            writer.free_surface(&probes)?;
+            let issue = health_issue(&mut monitor, scene, &*solver);
+            energy_log.row(&monitor, solver.store(), t, steps.count)?;
+            let floor = StepFloor::new(solver.stable_dt(), scene.end_time);
+            (energy_log, sample, issue, floor, 0.0)
+        }
+        Some(d) => {
+            t = d.time.0;
+            steps.count = d.steps;
+            steps.dt_min_s = d.dt_min.0;
+            steps.dt_max_s = d.dt_max.0;
+            steps.last_dt_s = d.last_dt.0;
+            steps.wall_s = d.step_wall_s.0;
+            schedule.resume(d.next_output, d.next_extra);
+            rest.resume(d.below_rest_since.map(|b| b.0));
+            monitor.initial_energy_j = d.initial_energy.0;
+            monitor.energy_scale_j = d.energy_scale.0;
+            monitor.max_energy_growth_j = d.max_energy_growth.0;
+            probes
+                .restore(&d.probes)
+                .map_err(|e| OutputError::new(writer.folder().checkpoint(), e))?;
+            writer.free_surface(&probes)?;
+            let energy_log = EnergyLog::resume(energy_path, d.energy_bytes, d.energy_last_step)?;
+            let sample = probes.sample(solver.store(), t);
+            (
+                energy_log,
+                sample,
+                None,
+                StepFloor::new(d.dt0.0, scene.end_time),
+                d.wall_s.0,
+            )
+        }
+    };
+    let mut clock = CheckpointClock::new(control.checkpoint_every, t);
     // Step, check, measure, write at output times: until the end time, rest or a failure.
     let outcome = 'run: {
         if let Some(reason) = initial_issue.or_else(|| floor.initial_problem()) {
@@ -198,12 +263,28 @@ pub fn run_until<const D: usize>(
             if let Some(reason) = rest.at_rest(t, sample.rms_speed_moving_m_s) {
                 break 'run Outcome::stopped(StopKind::Rest, reason);
             }
-            match interrupt.load(Ordering::Relaxed) {
-                0 => {}
-                signal => {
-                    let reason = format!("interrupted by signal {signal} at t = {t:.6} s");
-                    break 'run Outcome::stopped(StopKind::Interrupted, reason);
-                }
+            // The state is complete here (the next iteration starts from it): the place to
+            // checkpoint, on a signal or when one is due at an output time.
+            let signal = control.interrupt.load(Ordering::Relaxed);
+            let due = landing.is_some() && clock.due(t, schedule.eps);
+            if let (Some(identity), true) = (control.identity, signal != 0 || due) {
+                let state = LoopState {
+                    t,
+                    dt0: floor.dt0(),
+                    steps: &steps,
+                    schedule: &schedule,
+                    rest: &rest,
+                    monitor: &monitor,
+                    probes: &probes,
+                    writer: &writer,
+                    energy_log: &energy_log,
+                    wall_s: prior_wall + started.elapsed().as_secs_f64(),
+                };
+                write_checkpoint(&*solver, identity, options.write_vtk, state)?;
+            }
+            if signal != 0 {
+                let reason = format!("interrupted by signal {signal} at t = {t:.6} s");
+                break 'run Outcome::stopped(StopKind::Interrupted, reason);
             }
         }
     };
@@ -232,6 +313,7 @@ pub fn run_until<const D: usize>(
         outside,
         writer: &writer,
         started,
+        prior_wall_s: prior_wall,
     });
     summary.write(writer.folder().summary())?;
     Ok(summary)

@@ -18,6 +18,14 @@ impl<'a> RestDetector<'a> {
         }
     }
 
+    /// Since when the speed has been below the bound (for a checkpoint), and its restore.
+    pub(super) fn below_since(&self) -> Option<f64> {
+        self.below_since
+    }
+    pub(super) fn resume(&mut self, below_since: Option<f64>) {
+        self.below_since = below_since;
+    }
+
     /// The state at `t` moves with RMS speed `rms_speed`: the stop reason if it is at rest.
     pub(super) fn at_rest(&mut self, t: f64, rms_speed: f64) -> Option<String> {
         let spec = self.spec;

@@ -106,6 +106,17 @@ impl OutputSchedule {
         (dt, lands.then_some(target))
     }
 
+    /// Indices of the next output time and the next extra landing time (for a checkpoint).
+    pub(super) fn position(&self) -> (u64, usize) {
+        (self.next, self.next_extra)
+    }
+
+    /// Continue from a checkpoint's [`OutputSchedule::position`].
+    pub(super) fn resume(&mut self, next: u64, next_extra: usize) {
+        self.next = next;
+        self.next_extra = next_extra;
+    }
+
     /// An output was written at `t`: the next output time is the first one after it.
     pub(super) fn landed(&mut self, t: f64) {
         while self.time(self.next) <= t + self.eps && t < self.end - self.eps {

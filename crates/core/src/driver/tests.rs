@@ -110,6 +110,22 @@ impl Solver<2> for Decelerating {
             ..Default::default()
         }
     }
+    fn store_mut(&mut self) -> Option<&mut ParticleStore<2>> {
+        Some(&mut self.store)
+    }
+    fn save_state(&self, out: &mut crate::checkpoint::StateWriter) -> Result<(), String> {
+        out.f64("t", self.t);
+        out.u64("steps", self.steps);
+        Ok(())
+    }
+    fn restore_state(
+        &mut self,
+        input: &mut crate::checkpoint::StateReader<'_>,
+    ) -> Result<(), String> {
+        self.t = input.f64("t")?;
+        self.steps = input.u64("steps")?;
+        Ok(())
+    }
 }
 
 fn out_dir(tag: &str) -> PathBuf {
@@ -572,4 +588,124 @@ fn summary_lists_tracked_points_and_gauges() {
         .unwrap()
         .ends_with("tip_x_m,tip_y_m,tip_speed_m_s,g_elevation_m"));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Issue 18 item 1: a run interrupted (with a checkpoint) at step k and resumed from it writes
+/// the same series.csv, energy.csv and summary numbers as the run in one go, byte for byte,
+/// whatever k (before, on and between output times; a rest stop at the end).
+#[test]
+fn a_resumed_run_is_byte_identical_to_one_in_one_go() {
+    use crate::checkpoint::Checkpoint;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let mut scene = scene_2d(0.1);
+    scene.end_time = 3.0;
+    scene.output.interval = 0.1;
+    scene.rest = crate::scene::RestSpec {
+        enabled: true,
+        speed_m_s: 1e-3,
+        hold_time_s: 0.5,
+        min_time_s: 0.0,
+    };
+    scene.probes.tracked = vec![crate::scene::TrackedSpec {
+        name: "tip".into(),
+        initial_position: vec![0.2, 0.0],
+    }];
+    // dt 0.03 does not divide the 0.1 s cadence: landings and slivers on the way.
+    let solver = || Decelerating::new(4, 1.0, 1.0, 0.03);
+    let identity = Identity {
+        build: "test".into(),
+        scene_text: "{}".into(),
+        scene_label: "test.json".into(),
+    };
+    let whole_dir = out_dir("whole");
+    let whole = run(
+        &scene,
+        &mut solver(),
+        &RunOptions {
+            out_dir: whole_dir.clone(),
+            write_vtk: true,
+        },
+        &mut |_| {},
+    )
+    .unwrap();
+    assert_eq!(whole.stopped_by, StopKind::Rest);
+    let read = |d: &PathBuf, f: &str| std::fs::read(d.join(f)).unwrap();
+    let physics = |d: &PathBuf| {
+        let mut v: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(d.join("summary.json")).unwrap()).unwrap();
+        for k in [
+            "wall_time_s",
+            "step_wall_time_s",
+            "particle_steps_per_s",
+            "peak_rss_bytes",
+        ] {
+            v.as_object_mut().unwrap().remove(k);
+        }
+        v
+    };
+    for stop_after in [1u64, 3, 4, 17, 40] {
+        let dir = out_dir(&format!("part-{stop_after}"));
+        let signal = AtomicUsize::new(0);
+        let control = Control {
+            interrupt: &signal,
+            checkpoint_every: None,
+            identity: Some(&identity),
+            resume: None,
+        };
+        let first = run_controlled(
+            &scene,
+            &mut solver(),
+            &RunOptions {
+                out_dir: dir.clone(),
+                write_vtk: true,
+            },
+            &mut |p| {
+                if p.step == stop_after {
+                    signal.store(2, Ordering::Relaxed);
+                }
+            },
+            &control,
+        )
+        .unwrap();
+        assert_eq!(first.stopped_by, StopKind::Interrupted, "k = {stop_after}");
+        let c = Checkpoint::read(&dir.join(crate::checkpoint::FILE)).unwrap();
+        assert_eq!(c.header.driver.steps, stop_after);
+        let mut resumed = solver();
+        restore_solver(&mut resumed, &c).unwrap();
+        let never = AtomicUsize::new(0);
+        let again = Control {
+            interrupt: &never,
+            checkpoint_every: None,
+            identity: Some(&identity),
+            resume: Some(&c),
+        };
+        let sum = run_controlled(
+            &scene,
+            &mut resumed,
+            &RunOptions {
+                out_dir: dir.clone(),
+                write_vtk: true,
+            },
+            &mut |_| {},
+            &again,
+        )
+        .unwrap();
+        assert_eq!(sum.steps, whole.steps, "k = {stop_after}");
+        for f in ["series.csv", "energy.csv", "deposit.csv", "snapshots.pvd"] {
+            if read(&dir, f) != read(&whole_dir, f) {
+                let _ = std::fs::copy(
+                    dir.join(f),
+                    std::env::temp_dir().join(format!("ckpt-part-{f}")),
+                );
+                let _ = std::fs::copy(
+                    whole_dir.join(f),
+                    std::env::temp_dir().join(format!("ckpt-whole-{f}")),
+                );
+                panic!("k = {stop_after}: {f} differs");
+            }
+        }
+        assert_eq!(physics(&dir), physics(&whole_dir), "k = {stop_after}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+    std::fs::remove_dir_all(&whole_dir).unwrap();
 }

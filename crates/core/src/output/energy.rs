@@ -33,6 +33,26 @@ impl EnergyLog {
         })
     }
 
+    /// Continue the log from a checkpoint (cut to `bytes`, `last_step` the step of its last row).
+    pub(crate) fn resume(
+        path: PathBuf,
+        bytes: u64,
+        last_step: Option<u64>,
+    ) -> Result<Self, OutputError> {
+        let f = super::open_cut(&path, bytes)?;
+        Ok(Self {
+            path,
+            file: std::io::BufWriter::new(f),
+            last_step,
+        })
+    }
+
+    /// Bytes written so far (every row is flushed) and the step of the last row.
+    pub(crate) fn position(&self) -> (u64, Option<u64>) {
+        let bytes = self.file.get_ref().metadata().map(|m| m.len()).unwrap_or(0);
+        (bytes, self.last_step)
+    }
+
     pub(crate) fn row<const D: usize>(
         &mut self,
         monitor: &Monitor<D>,

@@ -25,6 +25,29 @@ pub(crate) mod writer;
 
 use std::path::{Path, PathBuf};
 
+/// Open `path` for appending after cutting it to `bytes` (a resumed run continues a file from
+/// the checkpoint's length; a file shorter than that means the folder is not the one the
+/// checkpoint was written in).
+pub(crate) fn open_cut(path: &Path, bytes: u64) -> Result<std::fs::File, OutputError> {
+    let f = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(path)
+        .map_err(|e| OutputError::new(path, e))?;
+    let len = f.metadata().map_err(|e| OutputError::new(path, e))?.len();
+    if len < bytes {
+        return Err(OutputError::new(
+            path,
+            format!("{len} bytes, shorter than the {bytes} the checkpoint recorded"),
+        ));
+    }
+    f.set_len(bytes).map_err(|e| OutputError::new(path, e))?;
+    let mut f = f;
+    std::io::Seek::seek(&mut f, std::io::SeekFrom::End(0))
+        .map_err(|e| OutputError::new(path, e))?;
+    Ok(f)
+}
+
 /// An output file could not be written or read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}: {message}", path.display())]
@@ -84,6 +107,16 @@ impl RunFolder {
         Ok(f)
     }
 
+    /// The folder of a run being resumed: nothing is removed, `vtk/` is made if asked for.
+    pub fn reopen(root: impl Into<PathBuf>, with_vtk: bool) -> Result<Self, OutputError> {
+        let f = Self::new(root);
+        if with_vtk {
+            let vtk = f.vtk_dir();
+            std::fs::create_dir_all(&vtk).map_err(|e| OutputError::new(&vtk, e))?;
+        }
+        Ok(f)
+    }
+
     pub fn summary(&self) -> PathBuf {
         self.root.join(Self::SUMMARY)
     }
@@ -98,6 +131,9 @@ impl RunFolder {
     }
     pub fn vtk_dir(&self) -> PathBuf {
         self.root.join(Self::VTK_DIR)
+    }
+    pub fn checkpoint(&self) -> PathBuf {
+        self.root.join(crate::checkpoint::FILE)
     }
     pub fn free_surface(&self) -> PathBuf {
         self.root.join(free_surface::FILE)

@@ -76,6 +76,31 @@ impl SeriesWriter {
         Ok(w)
     }
 
+    /// Continue `path` from a checkpoint: cut it to the `bytes` it had (rows written after the
+    /// checkpoint are written again by the resumed run), `rows` rows so far.
+    pub fn resume(
+        path: impl AsRef<Path>,
+        columns: &[String],
+        centre: bool,
+        bytes: u64,
+        rows: usize,
+    ) -> Result<Self, OutputError> {
+        let path = path.as_ref().to_path_buf();
+        let f = super::open_cut(&path, bytes)?;
+        Ok(Self {
+            path,
+            out: std::io::BufWriter::new(f),
+            columns: columns.len(),
+            rows,
+            centre,
+        })
+    }
+
+    /// Bytes written so far (all flushed).
+    pub fn bytes(&self) -> u64 {
+        self.out.get_ref().metadata().map(|m| m.len()).unwrap_or(0)
+    }
+
     fn write_line(&mut self, line: &str) -> Result<(), OutputError> {
         writeln!(self.out, "{line}")
             .and_then(|_| self.out.flush())

@@ -217,8 +217,10 @@ pub(crate) struct RunRecord<'a, const D: usize> {
     /// Particles outside the domain at the stop.
     pub outside: usize,
     pub writer: &'a Writer,
-    /// When the run started.
+    /// When the run (or, resumed, this part of it) started.
     pub started: Instant,
+    /// Wall seconds of the run before a resume (0 for a run in one go).
+    pub prior_wall_s: f64,
 }
 
 impl RunSummary {
@@ -235,6 +237,7 @@ impl RunSummary {
             outside,
             writer,
             started,
+            prior_wall_s,
         } = run;
         let store = solver.store();
         let particles = store.len();
@@ -254,7 +257,7 @@ impl RunSummary {
             threads: rayon::current_num_threads(),
             steps: steps.count,
             simulated_time_s: t,
-            wall_time_s: started.elapsed().as_secs_f64(),
+            wall_time_s: prior_wall_s + started.elapsed().as_secs_f64(),
             step_wall_time_s: steps.wall_s,
             particle_steps_per_s: if steps.wall_s > 0.0 {
                 particles as f64 * steps.count as f64 / steps.wall_s

@@ -38,6 +38,46 @@ impl Writer {
         })
     }
 
+    /// The writer of a resumed run: `series.csv` cut to the checkpoint's length, the snapshot
+    /// list and the last output time as they were.
+    pub(crate) fn resume<const D: usize>(
+        folder: RunFolder,
+        probes: &Probes<D>,
+        write_vtk: bool,
+        title: String,
+        state: &crate::checkpoint::DriverState,
+    ) -> Result<Self, OutputError> {
+        let series = series::SeriesWriter::resume(
+            folder.series(),
+            &series::columns(probes),
+            probes.report_centre,
+            state.series_bytes,
+            state.series_rows,
+        )?;
+        let mut collection = vtk::Collection::default();
+        for (t, f) in &state.snapshots {
+            collection.push(t.0, f.clone());
+        }
+        Ok(Self {
+            series,
+            folder,
+            collection,
+            write_vtk,
+            title,
+            last_output_time: state.last_output_time.map(|b| b.0),
+        })
+    }
+
+    /// What a checkpoint records of the writer: series bytes and rows, snapshots, last output.
+    pub(crate) fn position(&self) -> (u64, usize, Vec<(f64, String)>, Option<f64>) {
+        (
+            self.series.bytes(),
+            self.series.rows(),
+            self.collection.entries.clone(),
+            self.last_output_time,
+        )
+    }
+
     /// The outputs of one output time: a series row and, with VTK on, a snapshot.
     pub(crate) fn output<const D: usize>(
         &mut self,
