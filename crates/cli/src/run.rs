@@ -296,7 +296,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     };
     crate::interrupt::install()
         .map_err(|e| CliError::Output(format!("cannot install the signal handlers: {e}")))?;
-    let summary = run_file(&file, &source, &text, &spec, &out).map_err(|e| match e {
+    let summary = run_file(&file, &source, &text, &spec, &out, None).map_err(|e| match e {
         CliError::Scene(e) => input_with_flags(e, args.dp, args.end_time),
         other => other,
     })?;
@@ -453,6 +453,7 @@ pub fn run_file(
     text: &str,
     spec: &RunSpec,
     out: &Path,
+    resume: Option<&Checkpoint>,
 ) -> Result<RunSummary, CliError> {
     match file.dimension {
         2 => run_scene::<2>(
@@ -460,14 +461,14 @@ pub fn run_file(
             text,
             spec,
             out,
-            None,
+            resume,
         ),
         3 => run_scene::<3>(
             &file.validate::<3>(source).map_err(input)?,
             text,
             spec,
             out,
-            None,
+            resume,
         ),
         d => Err(CliError::Input(format!(
             "{}: dimension: expected 2 or 3, got {d}",

@@ -14,7 +14,8 @@
 //! (completed or failed, same method, factor values and scene) is skipped, so running the same
 //! command again continues where it stopped; a run that blows up or cannot start is recorded
 //! as a row and the sweep goes on; SIGINT/SIGTERM stop the runs in flight after their step
-//! (their rows say "interrupted" and they run again next time) and start no new one (exit
+//! (their rows say "interrupted"; they write a checkpoint, and the next start continues each
+//! from it bit for bit when the program and scene are the same) and start no new one (exit
 //! 130/143); `sweep merge` lists the runs missing from the folders it is given.
 //!
 //! A shard `K/N` (1-based) takes the runs `k` (0-based) with `k mod N = K − 1`: round robin,
@@ -46,6 +47,7 @@ use crate::reference::{find_reference, Reference};
 use crate::run::{run_file, Method, RunSpec};
 use crate::{cases, CliError};
 use clap::{Args, Subcommand};
+use landslide_core::checkpoint::Checkpoint;
 use landslide_core::output::summary::StopKind;
 use landslide_core::validate::{parse_scene_str, SceneSource};
 use landslide_report::study::{Analysis, FDenominator, StudyError, SweepFile};
@@ -529,7 +531,15 @@ fn one_run(
         steps: None,
     };
     let text = value.to_string();
-    match run_file(file, source, &text, spec, &dir) {
+    let checkpoint = resumable(&dir, &text, spec);
+    if let Some(c) = &checkpoint {
+        eprintln!(
+            "{}: resuming at t = {} s from its checkpoint",
+            dir.display(),
+            c.header.driver.time.0
+        );
+    }
+    match run_file(file, source, &text, spec, &dir, checkpoint.as_ref()) {
         Ok(s) => {
             row.status = match s.stopped_by {
                 StopKind::Interrupted => "interrupted",
@@ -552,6 +562,16 @@ fn one_run(
     let text = serde_json::to_string_pretty(&row).map_err(|e| output(&dir, e))?;
     write_atomic(&dir.join("row.json"), &(text + "\n"))?;
     Ok(row)
+}
+
+/// The checkpoint an interrupted run left in `dir`, when this program wrote it for the same
+/// scene text and method (then the run continues from it instead of starting again).
+fn resumable(dir: &Path, text: &str, spec: &RunSpec) -> Option<Checkpoint> {
+    let c = Checkpoint::read(&dir.join(landslide_core::checkpoint::FILE)).ok()?;
+    let same = c.header.build == crate::run::build_id()
+        && c.header.scene_text == text
+        && c.header.method == spec.method.name();
+    same.then_some(c)
 }
 
 /// The row of a run that already finished in `dir` (completed or failed, with the same method,

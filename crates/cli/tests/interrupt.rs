@@ -16,12 +16,23 @@ fn long_scene() -> String {
 /// Start the long scene in `d` into `out` and return once it is stepping (series rows written).
 fn start_long_run(d: &std::path::Path, out: &std::path::Path) -> std::process::Child {
     std::fs::write(d.join("long.json"), long_scene()).unwrap();
+    start_run(d, "long.json", "mpm", out)
+}
+
+/// Start `landslide run SCENE --method METHOD` (one thread, no VTK) into `out` and return
+/// once it is stepping.
+fn start_run(
+    d: &std::path::Path,
+    scene: &str,
+    method: &str,
+    out: &std::path::Path,
+) -> std::process::Child {
     let child = Command::new(env!("CARGO_BIN_EXE_landslide"))
         .args([
             "run",
-            "long.json",
+            scene,
             "--method",
-            "mpm",
+            method,
             "--no-vtk",
             "--threads",
             "1",
@@ -116,4 +127,81 @@ fn a_second_run_into_a_live_runs_folder_is_refused() {
     assert_eq!(o.status.code(), Some(130));
     // The lock is gone with the run: the folder takes a new run.
     assert!(!out.join(".landslide.lock").exists());
+}
+
+/// Issue 18 item 1, end to end: a run stopped by SIGINT writes a checkpoint, `landslide
+/// resume RUN_DIR` continues it, and the folder then holds what the run in one go writes,
+/// byte for byte (series.csv, energy.csv, deposit.csv; summary.json but for wall times),
+/// through both methods. Reference: the uninterrupted run; tolerance: none.
+#[test]
+fn an_interrupted_run_resumed_matches_the_run_in_one_go() {
+    // Seconds of wall time each, interrupted within the first 0.05 s simulated. (MPM's
+    // column is run to 0.9 s: to 6 s at dp 0.02 it stops at t = 0.95 s with "energy grew", a
+    // defect of MPM water sloshing recorded for the verification issue.)
+    for (method, end, dp) in [("sph", "6.0", "0.02"), ("mpm", "0.9", "0.01")] {
+        let d = tmp(&format!("resume-{method}"));
+        let scene = WATER_COLUMN
+            .replace("\"end_time\": 0.05", &format!("\"end_time\": {end}"))
+            .replace("\"dp\": 0.02", &format!("\"dp\": {dp}"));
+        std::fs::write(d.join("six.json"), scene).unwrap();
+        let whole = landslide(
+            &[
+                "run",
+                "six.json",
+                "--method",
+                method,
+                "--no-vtk",
+                "--threads",
+                "1",
+                "--out",
+                "whole",
+            ],
+            &d,
+        );
+        assert!(
+            whole.status.success(),
+            "{}",
+            String::from_utf8_lossy(&whole.stderr)
+        );
+        let part = d.join("part");
+        let child = start_run(&d, "six.json", method, &part);
+        let killed = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(130), "{method}: {err}");
+        assert!(err.contains("landslide resume"), "{method}: {err}");
+        let o = landslide(&["resume", "part", "--threads", "1"], &d);
+        assert!(
+            o.status.success(),
+            "{method}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        for f in ["series.csv", "energy.csv", "deposit.csv"] {
+            let a = std::fs::read(d.join("whole").join(f)).unwrap();
+            let b = std::fs::read(part.join(f)).unwrap();
+            assert!(a == b, "{method}: {f} differs after resume");
+        }
+        let physics = |dir: &std::path::Path| {
+            let mut v: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                    .unwrap();
+            let o = v.as_object_mut().unwrap();
+            for k in [
+                "wall_time_s",
+                "step_wall_time_s",
+                "particle_steps_per_s",
+                "peak_rss_bytes",
+                "method_report",
+                "store_heap_bytes",
+            ] {
+                o.remove(k);
+            }
+            v
+        };
+        assert_eq!(physics(&d.join("whole")), physics(&part), "{method}");
+    }
 }

@@ -275,6 +275,14 @@ impl StateWriter {
             self.bytes.extend_from_slice(&x.to_le_bytes());
         }
     }
+    pub fn u32s(&mut self, name: &str, v: &[u32]) {
+        self.tag(name);
+        self.bytes
+            .extend_from_slice(&(v.len() as u64).to_le_bytes());
+        for x in v {
+            self.bytes.extend_from_slice(&x.to_le_bytes());
+        }
+    }
     pub fn into_bytes(self) -> Vec<u8> {
         self.bytes
     }
@@ -317,6 +325,15 @@ impl<'a> StateReader<'a> {
         Ok(raw
             .chunks_exact(8)
             .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
+            .collect())
+    }
+    pub fn u32s(&mut self, name: &str) -> Result<Vec<u32>, String> {
+        self.tag(name)?;
+        let n = self.r.u64()? as usize;
+        let raw = self.r.take(n.checked_mul(4).ok_or("too long")?)?;
+        Ok(raw
+            .chunks_exact(4)
+            .map(|c| u32::from_le_bytes(c.try_into().expect("4 bytes")))
             .collect())
     }
     /// Whether everything was read.

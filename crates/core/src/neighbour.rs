@@ -440,6 +440,51 @@ impl NeighbourList {
         });
     }
 
+    /// The list as one count per particle and all indices in order (a checkpoint's form).
+    pub fn to_flat(&self) -> (Vec<u32>, Vec<u32>) {
+        let counts = (0..self.len).map(|i| self.of(i).len() as u32).collect();
+        let indices = self
+            .parts
+            .iter()
+            .flat_map(|p| p.indices.iter().copied())
+            .collect();
+        (counts, indices)
+    }
+
+    /// The list [`NeighbourList::to_flat`] gave, chunked as a build chunks it (so every
+    /// `of(i)` is the same slice); an index beyond the particles is refused.
+    pub fn from_flat(counts: &[u32], indices: &[u32]) -> Result<Self, String> {
+        let len = counts.len();
+        let total: u64 = counts.iter().map(|&c| c as u64).sum();
+        if total != indices.len() as u64 {
+            return Err(format!(
+                "neighbour list: {total} pairs counted, {} stored",
+                indices.len()
+            ));
+        }
+        if let Some(j) = indices.iter().find(|&&j| j as usize >= len) {
+            return Err(format!("neighbour list: index {j} of {len} particles"));
+        }
+        let mut parts = Vec::with_capacity(len.div_ceil(Self::CHUNK));
+        let mut at = 0usize;
+        for chunk in counts.chunks(Self::CHUNK) {
+            let mut offsets = Vec::with_capacity(chunk.len() + 1);
+            offsets.push(0u32);
+            let mut end = 0u32;
+            for &c in chunk {
+                end += c;
+                offsets.push(end);
+            }
+            let n = end as usize;
+            parts.push(NeighbourPart {
+                offsets,
+                indices: indices[at..at + n].to_vec(),
+            });
+            at += n;
+        }
+        Ok(Self { parts, len })
+    }
+
     /// Heap bytes held.
     pub fn heap_bytes(&self) -> usize {
         self.parts
@@ -550,6 +595,28 @@ mod tests {
             .collect();
         v.sort();
         v
+    }
+
+    #[test]
+    fn flat_round_trip_gives_every_list_back_for_several_sizes() {
+        // Sizes below, at and across the 1024-particle chunk boundary.
+        for n in [0usize, 1, 1023, 1024, 1025, 2500] {
+            let mut seed = 11u64 + n as u64;
+            let pts: Vec<SVector<f64, 2>> = (0..n)
+                .map(|_| SVector::<f64, 2>::new(rng(&mut seed), rng(&mut seed)))
+                .collect();
+            let mut nl = CellList::build(&pts, 0.04).neighbour_list(0.04);
+            nl.retain(|i, j| (i + 2 * j) % 3 != 0);
+            let (counts, indices) = nl.to_flat();
+            let back = NeighbourList::from_flat(&counts, &indices).unwrap();
+            assert_eq!(back.len(), n);
+            assert_eq!(back.total_pairs(), nl.total_pairs());
+            for i in 0..n {
+                assert_eq!(back.of(i), nl.of(i), "n = {n}, particle {i}");
+            }
+        }
+        assert!(NeighbourList::from_flat(&[2], &[0]).is_err());
+        assert!(NeighbourList::from_flat(&[1], &[5]).is_err());
     }
 
     #[test]

@@ -121,6 +121,7 @@
 //! * Nairn (2003), CMES 4 (USL/MUSL). Jiang et al. (2015), ACM TOG 34 (APIC).
 //! * Cundall (1987) local damping; paper 002 (Anura3D submarine slide) α = 0.05, μ = 0.052.
 
+mod checkpoint;
 mod constitutive;
 pub mod contact;
 mod cover;

@@ -210,4 +210,21 @@ impl<const D: usize> Solver<D> for Mpm<D> {
     fn report(&self) -> MethodReport {
         self.method_report()
     }
+
+    fn store_mut(&mut self) -> Option<&mut ParticleStore<D>> {
+        Some(&mut self.store)
+    }
+
+    /// The step counter and the last dt (`checkpoint.rs`).
+    fn save_state(&self, out: &mut landslide_core::checkpoint::StateWriter) -> Result<(), String> {
+        self.write_state(out);
+        Ok(())
+    }
+
+    fn restore_state(
+        &mut self,
+        input: &mut landslide_core::checkpoint::StateReader<'_>,
+    ) -> Result<(), String> {
+        self.read_state(input)
+    }
 }

@@ -34,6 +34,7 @@
 mod checkpoints;
 mod failure;
 mod rest;
+mod resume_check;
 mod schedule;
 
 use crate::health::{cfl_warnings, Monitor, ENERGY_FILE};
@@ -53,6 +54,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 pub use checkpoints::{restore_solver, Control, Identity};
+pub use resume_check::check_resume;
 pub use schedule::step_towards;
 
 /// A stable step below this fraction of the initial stable step is a blow-up.

@@ -4,6 +4,7 @@
 //! a method there (the table is in the crate docs, "Layout").
 
 mod boundaries;
+mod checkpoint;
 mod columns;
 mod constitutive;
 mod health;
@@ -275,5 +276,22 @@ impl<const D: usize> Solver<D> for Sph<D> {
 
     fn report(&self) -> MethodReport {
         self.method_report()
+    }
+
+    fn store_mut(&mut self) -> Option<&mut ParticleStore<D>> {
+        Some(&mut self.store)
+    }
+
+    /// Counters, step bounds, the neighbour list and the solver's columns (`checkpoint.rs`).
+    fn save_state(&self, out: &mut landslide_core::checkpoint::StateWriter) -> Result<(), String> {
+        self.write_state(out);
+        Ok(())
+    }
+
+    fn restore_state(
+        &mut self,
+        input: &mut landslide_core::checkpoint::StateReader<'_>,
+    ) -> Result<(), String> {
+        self.read_state(input)
     }
 }

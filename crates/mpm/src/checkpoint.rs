@@ -1,0 +1,20 @@
+//! What a checkpoint holds of the MPM solver beyond the store's columns: the step counter
+//! (the reorder cadence counts it) and the last step's dt. The grid, the stencils and the
+//! contact cache are rebuilt from the points every step, and the law state, the deformation
+//! (J in `volume`), APIC's affine matrices and the stresses are store columns.
+
+use crate::solver::Mpm;
+use landslide_core::checkpoint::{StateReader, StateWriter};
+
+impl<const D: usize> Mpm<D> {
+    pub(crate) fn write_state(&self, w: &mut StateWriter) {
+        w.u64("steps", self.steps);
+        w.f64("dt_last", self.dt_last);
+    }
+
+    pub(crate) fn read_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
+        self.steps = r.u64("steps")?;
+        self.dt_last = r.f64("dt_last")?;
+        Ok(())
+    }
+}

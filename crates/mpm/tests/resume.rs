@@ -1,0 +1,65 @@
+//! Issue 18: an MPM run interrupted after step k, checkpointed, restored into a new solver
+//! and resumed writes the same run folder byte for byte as the run in one go
+//! (`landslide_core::driver::check_resume`: series, energy, deposit, every VTK snapshot, the
+//! summary's physics). Reference: the uninterrupted run itself; tolerance: none (bit for
+//! bit). Over the solver's paths: a Drucker–Prager collapse (plastic state, friction
+//! boundary, FLIP/PIC, reorder cadence 3), a Bingham slump with APIC (affine column, EOS
+//! law) and a 3D elastoplastic block; k early, between output times and near the end.
+
+mod common;
+use common::*;
+use landslide_core::driver::check_resume;
+use landslide_core::scene::Scene;
+use landslide_core::Solver;
+
+fn check<const D: usize>(scene: Scene<D>, stops: &[u64], tag: &str) {
+    let make = || -> Box<dyn Solver<D>> { Box::new(build(&scene)) };
+    let dir = std::env::temp_dir().join(format!("mpm-resume-{tag}-{}", std::process::id()));
+    let steps = check_resume(&scene, &make, stops, &dir).unwrap_or_else(|e| panic!("{tag}: {e}"));
+    println!("{tag}: {steps} steps, resumed identically after steps {stops:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_plastic_collapse_resumes_bit_for_bit() {
+    let json = r#"{
+      "name": "collapse", "dimension": 2, "gravity": [0.0, -9.81], "dp": 0.01,
+      "domain": {"min": [-0.1, -0.1], "max": [0.8, 0.4]},
+      "materials": {"sand": {"density": 1800.0, "rheology": {"law": "drucker_prager",
+        "young_modulus": 2.0e6, "poisson_ratio": 0.3, "cohesion": 0.0, "friction_angle": 30.0, "dilatancy_angle": 0.0}}},
+      "bodies": [{"shape": {"box": {"min": [0.0, 0.0], "max": [0.1, 0.2]}}, "material": "sand", "phase": "soil"}],
+      "boundaries": [{"geometry": {"polyline": {"points": [[0.0, 0.3], [0.0, 0.0], [0.7, 0.0]]}},
+                      "contact": {"friction": {"coefficient": 0.5}}}],
+      "end_time": 0.1, "output": {"interval": 0.025},
+      "numerics": {"mpm": {"reorder_interval": 3}}
+    }"#;
+    check(scene2(json), &[1, 50, 140], "collapse");
+}
+
+#[test]
+fn an_apic_bingham_slump_resumes_bit_for_bit() {
+    let json = r#"{
+      "name": "slump", "dimension": 2, "gravity": [0.0, -9.81], "dp": 0.02,
+      "domain": {"min": [-0.1, -0.1], "max": [1.6, 1.1]},
+      "materials": {"mud": {"density": 1800.0, "rheology": {"law": "bingham", "viscosity": 5.0, "yield_stress": 50.0, "regularisation": 100.0}}},
+      "bodies": [{"shape": {"polygon": {"vertices": [[0.0, 0.5], [0.3, 0.32679], [0.3, 0.47679], [0.0, 0.65]]}}, "material": "mud", "phase": "soil"}],
+      "boundaries": [{"geometry": {"polyline": {"points": [[0.0, 1.0], [0.0, 0.5], [0.866025, 0.0], [1.5, 0.0]]}}, "contact": "no_slip"}],
+      "end_time": 0.1, "output": {"interval": 0.05},
+      "numerics": {"mpm": {"transfer": "apic"}}
+    }"#;
+    check(scene2(json), &[1, 33, 90], "slump");
+}
+
+#[test]
+fn a_3d_plastic_block_resumes_bit_for_bit() {
+    let json = r#"{
+      "name": "block3", "dimension": 3, "gravity": [0.0, 0.0, -9.81], "dp": 0.025,
+      "domain": {"min": [-0.1, -0.1, -0.1], "max": [0.6, 0.3, 0.4]},
+      "materials": {"sand": {"density": 1800.0, "rheology": {"law": "drucker_prager",
+        "young_modulus": 2.0e6, "poisson_ratio": 0.3, "cohesion": 0.0, "friction_angle": 30.0, "dilatancy_angle": 0.0}}},
+      "bodies": [{"shape": {"box": {"min": [0.0, 0.0, 0.0], "max": [0.1, 0.1, 0.2]}}, "material": "sand", "phase": "soil"}],
+      "boundaries": [{"geometry": {"container": {"min": [0.0, 0.0, 0.0], "max": [0.5, 0.2, 0.3], "open_top": true}}, "contact": {"friction": {"coefficient": 0.5}}}],
+      "end_time": 0.05, "output": {"interval": 0.025}
+    }"#;
+    check(scene3(json), &[1, 30], "block3");
+}

@@ -1,0 +1,81 @@
+//! What a checkpoint holds of the SPH solver beyond the store's columns, so that a restored
+//! run continues bit for bit: the step and list-build counters (the Verlet reset and the
+//! reorder cadence count them), the last pass's step bounds (the skin check and the next dt
+//! read them), the neighbour list as built (its order is the summation order; a rebuild at
+//! the restored positions would sum in another order), the positions it was built at, and
+//! the solver's own per-particle columns (wall normals and contact kinds, permuted with the
+//! store; EOS viscosities; Verlet history). Everything else is rebuilt every step.
+
+use super::Sph;
+use landslide_core::checkpoint::{StateReader, StateWriter};
+use landslide_core::neighbour::NeighbourList;
+use nalgebra::SVector;
+
+impl<const D: usize> Sph<D> {
+    pub(super) fn write_state(&self, w: &mut StateWriter) {
+        w.u64("steps", self.steps as u64);
+        w.u64("list_builds", self.lists.builds as u64);
+        w.f64("max_acc", self.bounds.max_acc);
+        w.f64("max_visc", self.bounds.max_visc);
+        w.f64("max_nu", self.bounds.max_nu);
+        let (counts, indices) = self.lists.list.to_flat();
+        w.u32s("list_counts", &counts);
+        w.u32s("list_indices", &indices);
+        w.f64s("x_built", &flatten(&self.lists.x_built));
+        let near: Vec<u32> = self.lists.near_wall.iter().map(|&b| b as u32).collect();
+        w.u32s("near_wall", &near);
+        w.f64s("full", &self.cols.full);
+        w.f64s("normal", &flatten(&self.cols.normal));
+        w.f64s("mu", &self.cols.mu);
+        w.f64s("eta", &self.cols.eta);
+        w.f64s("prev_v", &flatten(&self.cols.prev_v));
+        w.f64s("prev_rho", &self.cols.prev_rho);
+    }
+
+    pub(super) fn read_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
+        let n = self.store.len();
+        self.steps = r.u64("steps")? as usize;
+        self.lists.builds = r.u64("list_builds")? as usize;
+        self.bounds.max_acc = r.f64("max_acc")?;
+        self.bounds.max_visc = r.f64("max_visc")?;
+        self.bounds.max_nu = r.f64("max_nu")?;
+        let counts = r.u32s("list_counts")?;
+        let indices = r.u32s("list_indices")?;
+        self.lists.list = NeighbourList::from_flat(&counts, &indices)?;
+        self.lists.x_built = vectors(r.f64s("x_built")?, "x_built")?;
+        self.lists.near_wall = r.u32s("near_wall")?.into_iter().map(|b| b != 0).collect();
+        self.cols.full = r.f64s("full")?;
+        self.cols.normal = vectors(r.f64s("normal")?, "normal")?;
+        self.cols.mu = r.f64s("mu")?;
+        self.cols.eta = r.f64s("eta")?;
+        self.cols.prev_v = vectors(r.f64s("prev_v")?, "prev_v")?;
+        self.cols.prev_rho = r.f64s("prev_rho")?;
+        for (name, len) in [
+            ("list", self.lists.list.len()),
+            ("full", self.cols.full.len()),
+            ("normal", self.cols.normal.len()),
+            ("mu", self.cols.mu.len()),
+        ] {
+            if len != n && !(name == "list" && len == 0) {
+                return Err(format!(
+                    "solver state: {name} has {len} rows, the store {n}"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn flatten<const D: usize>(v: &[SVector<f64, D>]) -> Vec<f64> {
+    v.iter().flat_map(|x| x.iter().copied()).collect()
+}
+
+fn vectors<const D: usize>(flat: Vec<f64>, name: &str) -> Result<Vec<SVector<f64, D>>, String> {
+    if !flat.len().is_multiple_of(D) {
+        return Err(format!("solver state: {name} is not a list of {D}-vectors"));
+    }
+    Ok(flat
+        .chunks_exact(D)
+        .map(SVector::<f64, D>::from_column_slice)
+        .collect())
+}
