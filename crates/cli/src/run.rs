@@ -112,6 +112,20 @@ fn with_overrides(text: &str, dp: Option<f64>, end_time: Option<f64>) -> String 
     v.to_string()
 }
 
+/// `--threads N`: the size of the global thread pool (at least 1; default: one per core).
+fn set_threads(threads: Option<usize>) -> Result<(), CliError> {
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(CliError::Input("--threads: expected at least 1".into()));
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| CliError::Input(format!("--threads: {e}")))?;
+    }
+    Ok(())
+}
+
 /// `landslide resume RUN_DIR`.
 pub fn resume(args: &ResumeArgs) -> Result<ExitCode, CliError> {
     let path = args.run_dir.join(landslide_core::checkpoint::FILE);
@@ -130,15 +144,7 @@ pub fn resume(args: &ResumeArgs) -> Result<ExitCode, CliError> {
             build_id()
         )));
     }
-    if let Some(n) = args.threads {
-        if n == 0 {
-            return Err(CliError::Input("--threads: expected at least 1".into()));
-        }
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-            .map_err(|e| CliError::Input(format!("--threads: {e}")))?;
-    }
+    set_threads(args.threads)?;
     let source = SceneSource::new(c.header.scene_label.clone(), cases::base_dir());
     let file = parse_scene_str(&c.header.scene_text, &source).map_err(input)?;
     let method = match c.header.method.as_str() {
@@ -275,15 +281,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         file.end_time = t;
     }
     let text = with_overrides(&text, args.dp, args.end_time);
-    if let Some(n) = args.threads {
-        if n == 0 {
-            return Err(CliError::Input("--threads: expected at least 1".into()));
-        }
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-            .map_err(|e| CliError::Input(format!("--threads: {e}")))?;
-    }
+    set_threads(args.threads)?;
     let out = args.out.clone().unwrap_or_else(|| {
         PathBuf::from("runs").join(format!("{}-{}", file.name, args.method.name()))
     });

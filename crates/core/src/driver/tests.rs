@@ -591,12 +591,11 @@ fn summary_lists_tracked_points_and_gauges() {
 }
 
 /// Issue 18 item 1: a run interrupted (with a checkpoint) at step k and resumed from it writes
-/// the same series.csv, energy.csv and summary numbers as the run in one go, byte for byte,
-/// whatever k (before, on and between output times; a rest stop at the end).
+/// the same series.csv, energy.csv, deposit, snapshots and summary numbers as the run in one
+/// go, byte for byte, whatever k (before, on and between output times; a rest stop at the
+/// end); [`super::check_resume`] is the check each method's tests run too.
 #[test]
 fn a_resumed_run_is_byte_identical_to_one_in_one_go() {
-    use crate::checkpoint::Checkpoint;
-    use std::sync::atomic::{AtomicUsize, Ordering};
     let mut scene = scene_2d(0.1);
     scene.end_time = 3.0;
     scene.output.interval = 0.1;
@@ -611,101 +610,19 @@ fn a_resumed_run_is_byte_identical_to_one_in_one_go() {
         initial_position: vec![0.2, 0.0],
     }];
     // dt 0.03 does not divide the 0.1 s cadence: landings and slivers on the way.
-    let solver = || Decelerating::new(4, 1.0, 1.0, 0.03);
-    let identity = Identity {
-        build: "test".into(),
-        scene_text: "{}".into(),
-        scene_label: "test.json".into(),
-    };
-    let whole_dir = out_dir("whole");
+    let make = || -> Box<dyn Solver<2>> { Box::new(Decelerating::new(4, 1.0, 1.0, 0.03)) };
     let whole = run(
         &scene,
-        &mut solver(),
+        make().as_mut(),
         &RunOptions {
-            out_dir: whole_dir.clone(),
-            write_vtk: true,
+            out_dir: out_dir("rest-stop"),
+            write_vtk: false,
         },
         &mut |_| {},
     )
     .unwrap();
     assert_eq!(whole.stopped_by, StopKind::Rest);
-    let read = |d: &PathBuf, f: &str| std::fs::read(d.join(f)).unwrap();
-    let physics = |d: &PathBuf| {
-        let mut v: serde_json::Value =
-            serde_json::from_slice(&std::fs::read(d.join("summary.json")).unwrap()).unwrap();
-        for k in [
-            "wall_time_s",
-            "step_wall_time_s",
-            "particle_steps_per_s",
-            "peak_rss_bytes",
-        ] {
-            v.as_object_mut().unwrap().remove(k);
-        }
-        v
-    };
-    for stop_after in [1u64, 3, 4, 17, 40] {
-        let dir = out_dir(&format!("part-{stop_after}"));
-        let signal = AtomicUsize::new(0);
-        let control = Control {
-            interrupt: &signal,
-            checkpoint_every: None,
-            identity: Some(&identity),
-            resume: None,
-        };
-        let first = run_controlled(
-            &scene,
-            &mut solver(),
-            &RunOptions {
-                out_dir: dir.clone(),
-                write_vtk: true,
-            },
-            &mut |p| {
-                if p.step == stop_after {
-                    signal.store(2, Ordering::Relaxed);
-                }
-            },
-            &control,
-        )
-        .unwrap();
-        assert_eq!(first.stopped_by, StopKind::Interrupted, "k = {stop_after}");
-        let c = Checkpoint::read(&dir.join(crate::checkpoint::FILE)).unwrap();
-        assert_eq!(c.header.driver.steps, stop_after);
-        let mut resumed = solver();
-        restore_solver(&mut resumed, &c).unwrap();
-        let never = AtomicUsize::new(0);
-        let again = Control {
-            interrupt: &never,
-            checkpoint_every: None,
-            identity: Some(&identity),
-            resume: Some(&c),
-        };
-        let sum = run_controlled(
-            &scene,
-            &mut resumed,
-            &RunOptions {
-                out_dir: dir.clone(),
-                write_vtk: true,
-            },
-            &mut |_| {},
-            &again,
-        )
-        .unwrap();
-        assert_eq!(sum.steps, whole.steps, "k = {stop_after}");
-        for f in ["series.csv", "energy.csv", "deposit.csv", "snapshots.pvd"] {
-            if read(&dir, f) != read(&whole_dir, f) {
-                let _ = std::fs::copy(
-                    dir.join(f),
-                    std::env::temp_dir().join(format!("ckpt-part-{f}")),
-                );
-                let _ = std::fs::copy(
-                    whole_dir.join(f),
-                    std::env::temp_dir().join(format!("ckpt-whole-{f}")),
-                );
-                panic!("k = {stop_after}: {f} differs");
-            }
-        }
-        assert_eq!(physics(&dir), physics(&whole_dir), "k = {stop_after}");
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-    std::fs::remove_dir_all(&whole_dir).unwrap();
+    let steps = super::check_resume(&scene, &make, &[1, 3, 4, 17, 40], &out_dir("resume"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(steps, whole.steps);
 }
