@@ -46,6 +46,14 @@ impl VolumetricSmoothing {
         }
     }
 
+    /// No material smoothed (the two-phase step keeps every pressure per point).
+    pub fn none(materials: usize) -> Self {
+        Self {
+            materials: vec![false; materials],
+            ..Default::default()
+        }
+    }
+
     pub fn heap_bytes(&self) -> usize {
         self.dj.capacity() * 8 + self.cell_of.capacity() * 4 + self.cell_sum.capacity() * 16
     }
@@ -232,7 +240,7 @@ impl<const D: usize> Mpm<D> {
 
 /// Determinant for D = 1, 2, 3 (the dimensions a scene can have).
 #[inline(always)]
-fn det<const D: usize>(m: &SMatrix<f64, D, D>) -> f64 {
+pub(crate) fn det<const D: usize>(m: &SMatrix<f64, D, D>) -> f64 {
     match D {
         1 => m[(0, 0)],
         2 => m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)],

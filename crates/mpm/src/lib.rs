@@ -138,6 +138,7 @@ pub mod shape;
 pub mod solver;
 mod timestep;
 pub mod transfer;
+pub mod water;
 
 pub use numerics::{InitialStress, MpmNumerics, Scheme, ShapeKind, Transfer};
 pub use solver::{Mpm, Stage};

@@ -125,6 +125,13 @@ pub struct MpmNumerics {
     pub bulk_viscosity: f64,
     /// Steps between reorderings of the particle store by grid cell (memory locality). Default 50.
     pub reorder_interval: usize,
+    /// Bulk modulus K_w of the water (Pa) in a scene with saturated soil (pore water and free
+    /// water alike; ignored elsewhere). Default (absent): the larger of the free water's EOS
+    /// bulk modulus ρ_w c0² and 20 max(n M′) over the saturated soils (M′ the skeleton's
+    /// P-wave modulus), so the pore water carries ≥ 95 % of a one-dimensional undrained load
+    /// ([`crate::water::default_bulk_modulus`]; real water, 2.2·10⁹ Pa, makes the step 10–100×
+    /// smaller for no change in the drained or consolidating response: README, "Water").
+    pub water_bulk_modulus: Option<f64>,
 }
 
 impl Default for MpmNumerics {
@@ -148,6 +155,7 @@ impl Default for MpmNumerics {
             volumetric_smoothing: None,
             bulk_viscosity: 1.0,
             reorder_interval: 50,
+            water_bulk_modulus: None,
         }
     }
 }
@@ -261,6 +269,17 @@ impl MpmNumerics {
         if self.reorder_interval == 0 {
             return bad("reorder_interval", "expected at least 1".to_string());
         }
+        if let Some(k) = self.water_bulk_modulus {
+            if !(k.is_finite() && k > 0.0) {
+                return bad(
+                    "water_bulk_modulus",
+                    format!(
+                        "expected a positive bulk modulus in Pa, got {}",
+                        landslide_core::scene::compact_number(k)
+                    ),
+                );
+            }
+        }
         Ok(())
     }
 }
@@ -287,6 +306,29 @@ mod tests {
         let v = serde_json::json!({"flip_fraction": 1.5});
         let e = MpmNumerics::from_value(&v, "s.json").unwrap_err();
         assert_eq!(e.path, "numerics.mpm.flip_fraction");
+        for bad in [0.0, -2.2e9] {
+            let v = serde_json::json!({ "water_bulk_modulus": bad });
+            let e = MpmNumerics::from_value(&v, "s.json").unwrap_err();
+            assert_eq!(e.path, "numerics.mpm.water_bulk_modulus", "{e}");
+            let line = e.to_string();
+            assert!(
+                !line.contains('\n')
+                    && line.starts_with(
+                        "s.json: numerics.mpm.water_bulk_modulus: expected a positive bulk modulus"
+                    ),
+                "{line}"
+            );
+        }
+        let v = serde_json::json!({ "water_bulk_modulus": "stiff" });
+        let e = MpmNumerics::from_value(&v, "s.json").unwrap_err();
+        assert_eq!(e.path, "numerics.mpm.water_bulk_modulus", "{e}");
+        let v = serde_json::json!({ "water_bulk_modulus": 2.2e9 });
+        assert_eq!(
+            MpmNumerics::from_value(&v, "s.json")
+                .unwrap()
+                .water_bulk_modulus,
+            Some(2.2e9)
+        );
         let v = serde_json::json!({"shape": "gimp", "scheme": "usl", "transfer": "apic"});
         let n = MpmNumerics::from_value(&v, "s.json").unwrap();
         assert_eq!(

@@ -102,6 +102,6 @@ impl<const D: usize> Mpm<D> {
 
 /// The D×D block of a 3×3 stress (the in-plane part that drives the grid in 2D).
 #[inline(always)]
-fn stress_block<const D: usize>(s: &Matrix3<f64>) -> SMatrix<f64, D, D> {
+pub(crate) fn stress_block<const D: usize>(s: &Matrix3<f64>) -> SMatrix<f64, D, D> {
     SMatrix::from_fn(|i, j| s[(i, j)])
 }

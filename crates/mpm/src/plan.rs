@@ -43,6 +43,26 @@ pub enum Stage {
     Project,
     /// NaN, domain and penetration checks.
     Check,
+    // The two-phase stages (scenes with saturated soil only; `crate::water`).
+    /// P2G of both fields: solid mass, momentum and mixture force; water masses, momentum,
+    /// force and Darcy drag coefficient.
+    P2gTwoPhase,
+    /// Water nodal velocity and the water's gravity on both balances.
+    WaterNodalVelocity,
+    /// Water contact on the interpolated water velocities.
+    WaterInterpolatedContact,
+    /// Solid and water velocities with the drag implicit (replaces `Integrate`).
+    DragIntegrate,
+    /// Water contact on the updated water velocities.
+    WaterContact,
+    /// G2P of both fields (replaces `G2p`).
+    G2pTwoPhase,
+    /// MUSL remap of both momenta (replaces `Remap`).
+    RemapTwoPhase,
+    /// Water contact on the remapped water velocities.
+    WaterRemapContact,
+    /// Porosity, pore pressure, effective stress (replaces `Constitutive`).
+    ConstitutiveTwoPhase,
 }
 
 impl Stage {
@@ -63,6 +83,17 @@ impl Stage {
             Stage::Move => "move points",
             Stage::Project => "project points onto boundaries",
             Stage::Check => "checks (NaN, domain, penetration)",
+            Stage::P2gTwoPhase => "P2G two-phase (solid + water mass, momentum, forces, drag)",
+            Stage::WaterNodalVelocity => "water nodal velocity + gravity",
+            Stage::WaterInterpolatedContact => "water contact on interpolated velocities",
+            Stage::DragIntegrate => "grid integrate with implicit Darcy drag",
+            Stage::WaterContact => "water contact (terrain, walls)",
+            Stage::G2pTwoPhase => "G2P two-phase (solid and water velocities)",
+            Stage::RemapTwoPhase => "MUSL remap of solid and water momenta",
+            Stage::WaterRemapContact => "water contact on remapped velocities",
+            Stage::ConstitutiveTwoPhase => {
+                "velocity gradients + porosity, pore pressure, effective stress"
+            }
         }
     }
 }
@@ -74,57 +105,89 @@ pub struct Plan {
     pub skipped: Vec<String>,
 }
 
-/// The plan for `scene` with numerics `num`, its material `models` and which of them are
-/// volumetrically smoothed (`smoothed`, per material; see `constitutive.rs`).
+/// The plan for `scene` with numerics `num`, its material `models`, which of them are
+/// volumetrically smoothed (`smoothed`, per material; see `constitutive.rs`) and whether the
+/// scene is two-phase (`two_phase`: it has saturated soil; `crate::water`). A two-phase plan
+/// replaces P2G, the integration, G2P, the remap and the constitutive stage by their
+/// two-phase versions and adds the water's nodal-velocity and contact stages; a one-phase plan
+/// has none of them.
 pub fn build_plan<const D: usize>(
     scene: &Scene<D>,
     num: &MpmNumerics,
     models: &[MaterialModel],
     smoothed: &[bool],
+    two_phase: bool,
 ) -> Plan {
     let contact = !scene.boundaries.is_empty();
     let mut skipped = Vec::new();
     let any_full = models
         .iter()
         .any(|m| m.source == PressureSource::FullStress);
-    if any_full && !geostatic::is_set(scene, num, models) {
-        skipped.push(
-            "geostatic initial stress (numerics.mpm.initial_stress = zero or no gravity)"
-                .to_string(),
-        );
+    if two_phase {
+        if !geostatic::is_set_two_phase(scene, num) {
+            skipped.push(
+                "geostatic effective stress and hydrostatic pore pressure (numerics.mpm.initial_stress = zero or no gravity)"
+                    .to_string(),
+            );
+        }
+    } else {
+        if any_full && !geostatic::is_set(scene, num, models) {
+            skipped.push(
+                "geostatic initial stress (numerics.mpm.initial_stress = zero or no gravity)"
+                    .to_string(),
+            );
+        }
+        skipped.push("two-phase water field (no saturated soil)".to_string());
     }
     if !contact {
         skipped.push("grid contact (no boundaries)".to_string());
     }
+    // One stage or its two-phase replacement.
+    let pick = |one: Stage, two: Stage| if two_phase { two } else { one };
 
     let mut stages = vec![
         Stage::Reorder,
         Stage::Stencils,
-        Stage::P2g,
+        pick(Stage::P2g, Stage::P2gTwoPhase),
         Stage::NodalVelocity,
     ];
+    if two_phase {
+        stages.push(Stage::WaterNodalVelocity);
+    }
     if contact {
         stages.push(Stage::InterpolatedContact);
+        if two_phase {
+            stages.push(Stage::WaterInterpolatedContact);
+        }
     }
     if num.damping > 0.0 {
         stages.push(Stage::Damping);
     } else {
         skipped.push("local damping (numerics.mpm.damping = 0)".to_string());
     }
-    stages.push(Stage::Integrate);
+    stages.push(pick(Stage::Integrate, Stage::DragIntegrate));
     if contact {
         stages.push(Stage::Contact);
+        if two_phase {
+            stages.push(Stage::WaterContact);
+        }
     }
-    stages.push(Stage::G2p);
+    stages.push(pick(Stage::G2p, Stage::G2pTwoPhase));
     if num.scheme == Scheme::Musl {
-        stages.push(Stage::Remap);
+        stages.push(pick(Stage::Remap, Stage::RemapTwoPhase));
         if contact {
             stages.push(Stage::RemapContact);
+            if two_phase {
+                stages.push(Stage::WaterRemapContact);
+            }
         }
     } else {
         skipped.push("MUSL remap (numerics.mpm.scheme = usl)".to_string());
     }
-    stages.extend([Stage::Constitutive, Stage::Move]);
+    stages.extend([
+        pick(Stage::Constitutive, Stage::ConstitutiveTwoPhase),
+        Stage::Move,
+    ]);
     if contact {
         stages.push(Stage::Project);
     }
@@ -136,10 +199,12 @@ pub fn build_plan<const D: usize>(
     }
     for (m, &on) in models.iter().zip(smoothed) {
         if m.source == PressureSource::EquationOfState && !on {
-            skipped.push(format!(
-                "volumetric smoothing of {} (cell acoustic Reynolds number ρ0 c0 dx/η_max > 100, or numerics.mpm.volumetric_smoothing = false)",
-                m.name
-            ));
+            let why = if two_phase {
+                "two-phase: the skeleton's and the water's pressures are per point"
+            } else {
+                "cell acoustic Reynolds number ρ0 c0 dx/η_max > 100, or numerics.mpm.volumetric_smoothing = false"
+            };
+            skipped.push(format!("volumetric smoothing of {} ({why})", m.name));
         }
     }
     Plan { stages, skipped }

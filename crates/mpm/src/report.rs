@@ -6,6 +6,7 @@ use crate::materials::MaterialModel;
 use crate::numerics::{InitialStress, MpmNumerics, Transfer};
 use crate::solver::Mpm;
 use crate::transfer::Stencil;
+use crate::water::{Carrier, TwoPhase, CONDUCTIVITY_GRAVITY};
 use landslide_core::MethodReport;
 use landslide_rheology::PressureSource;
 use nalgebra::SVector;
@@ -49,6 +50,32 @@ pub fn scene_facts(
     facts
 }
 
+/// The facts of a two-phase scene (added to [`scene_facts`]; a one-phase scene has none of
+/// them): K_w, and per saturated material its porosity, hydraulic conductivity and the share of
+/// a one-dimensional undrained load its pore water carries.
+pub fn two_phase_facts(
+    facts: &mut serde_json::Map<String, serde_json::Value>,
+    tp: &TwoPhase,
+    models: &[MaterialModel],
+) {
+    facts.insert("water_bulk_modulus_pa".into(), tp.bulk_modulus.into());
+    for (m, model) in models.iter().enumerate() {
+        if let Carrier::Saturated(p) = tp.carriers[m] {
+            facts.insert(format!("porosity.{}", model.name), p.porosity.into());
+            facts.insert(
+                format!("hydraulic_conductivity_m_s.{}", model.name),
+                (p.water_density * CONDUCTIVITY_GRAVITY / p.drag).into(),
+            );
+            if let Some(b) = tp.undrained_ratio(m) {
+                facts.insert(
+                    format!("undrained_pore_pressure_ratio.{}", model.name),
+                    b.into(),
+                );
+            }
+        }
+    }
+}
+
 impl<const D: usize> Mpm<D> {
     /// The `Solver::report` of the run so far.
     pub(crate) fn method_report(&self) -> MethodReport {
@@ -86,5 +113,9 @@ impl<const D: usize> Mpm<D> {
             + self.no_state.capacity() * 8
             + self.smoothing.heap_bytes()
             + self.grid.heap_bytes()
+            + self
+                .water
+                .as_ref()
+                .map_or(0, |w| w.grid.heap_bytes() + w.cell_means.heap_bytes())
     }
 }

@@ -14,6 +14,8 @@ use crate::plan::{build_plan, Plan};
 use crate::report;
 use crate::shape::Shape1;
 use crate::transfer::{Slabs, Stencil};
+use crate::water::{Carrier, TwoPhase, WaterGrid, WaterState};
+use landslide_core::columns::Column;
 use landslide_core::geometry::Aabb;
 use landslide_core::scene::{Scene, SceneError};
 use landslide_core::stages::StageClock;
@@ -49,6 +51,8 @@ pub struct Mpm<const D: usize> {
     pub(crate) smoothing: VolumetricSmoothing,
     /// Per-point zero state when no law carries state (keeps the parallel zip uniform).
     pub(crate) no_state: Vec<f64>,
+    // The water field of a two-phase scene (None: dry or water-only, nothing allocated).
+    pub(crate) water: Option<WaterState<D>>,
     // The plan and the run's bookkeeping.
     pub(crate) plan: Plan,
     pub(crate) clock: StageClock,
@@ -65,17 +69,45 @@ impl<const D: usize> Mpm<D> {
         let file = scene.file_label.as_str();
         let num = MpmNumerics::from_value(&scene.numerics.mpm, file)?;
         health::check_seeded(scene, &store)?;
-        let models = materials::build(scene, &store, num.sound_speed_factor)?;
+        let mut models = materials::build(scene, &store, num.sound_speed_factor)?;
+        let mut two_phase = TwoPhase::new(scene, &num, &mut models)?;
+        if let Some(tp) = two_phase.as_mut() {
+            tp.level = geostatic::still_water_level(scene, tp, &store);
+        }
+        if two_phase.is_some() && num.transfer == Transfer::Apic {
+            return Err(SceneError::new(
+                file,
+                "numerics.mpm.transfer",
+                "apic is not available with saturated soil (the two-phase step blends FLIP/PIC per field): use flip_pic",
+            ));
+        }
         let dx = num
             .cell_size
             .unwrap_or(scene.dp * num.particles_per_direction as f64);
-        let state_len = allocate_columns(&mut store, &models, &num);
-        let k0 = geostatic::set_initial_stress(scene, &num, &models, &mut store)?;
+        let state_len = allocate_columns(&mut store, &models, &num, two_phase.as_ref());
+        let k0 = match &two_phase {
+            Some(tp) => {
+                geostatic::set_two_phase_initial_state(scene, &num, &models, tp, &mut store)?
+            }
+            None => geostatic::set_initial_stress(scene, &num, &models, &mut store)?,
+        };
         let contact = Contact::from_scene(scene, &num, dx);
-        let smoothing = VolumetricSmoothing::new(&models, &num, dx);
-        let plan = build_plan(scene, &num, &models, &smoothing.materials);
+        let smoothing = match &two_phase {
+            Some(_) => VolumetricSmoothing::none(models.len()),
+            None => VolumetricSmoothing::new(&models, &num, dx),
+        };
+        let plan = build_plan(
+            scene,
+            &num,
+            &models,
+            &smoothing.materials,
+            two_phase.is_some(),
+        );
         let initial = geostatic::initial_stress_kind(scene, &num);
-        let facts = report::scene_facts(&num, dx, initial, &models, &smoothing.materials, &k0);
+        let mut facts = report::scene_facts(&num, dx, initial, &models, &smoothing.materials, &k0);
+        if let Some(tp) = &two_phase {
+            report::two_phase_facts(&mut facts, tp, &models);
+        }
         let n = store.len();
         let mean_mass = store.mass.iter().sum::<f64>() / n as f64;
         let mpm = Self {
@@ -99,6 +131,11 @@ impl<const D: usize> Mpm<D> {
             contact_cache: ContactCache::new(contact.as_ref(), &num, dx),
             contact,
             smoothing,
+            water: two_phase.map(|setup| WaterState {
+                setup,
+                grid: WaterGrid::default(),
+                cell_means: Default::default(),
+            }),
             clock: StageClock::new(plan.stages.len()),
             plan,
             facts,
@@ -113,6 +150,18 @@ impl<const D: usize> Mpm<D> {
     /// The stages a step runs, in order.
     pub fn stages(&self) -> &[Stage] {
         &self.plan.stages
+    }
+
+    /// The store, for set-ups a scene file cannot state (a test's or a study's initial
+    /// excess pore pressure, say). The caller keeps it consistent: same points, same order,
+    /// the columns the solver allocated.
+    pub fn store_mut(&mut self) -> &mut ParticleStore<D> {
+        &mut self.store
+    }
+
+    /// The two-phase set-up (None for a dry or water-only scene).
+    pub fn two_phase(&self) -> Option<&TwoPhase> {
+        self.water.as_ref().map(|w| &w.setup)
     }
 
     /// The parsed `numerics.mpm`.
@@ -153,26 +202,56 @@ impl<const D: usize> Mpm<D> {
             Stage::Move => self.move_points(dt),
             Stage::Project => self.project()?,
             Stage::Check => self.check()?,
+            Stage::P2gTwoPhase => self.p2g_two_phase(),
+            Stage::WaterNodalVelocity => self.water_nodal_velocity(),
+            Stage::WaterInterpolatedContact => self.water_interpolated_contact(),
+            Stage::DragIntegrate => self.drag_integrate(dt),
+            Stage::WaterContact => self.water_contact(),
+            Stage::G2pTwoPhase => self.g2p_two_phase(),
+            Stage::RemapTwoPhase => self.remap_two_phase(),
+            Stage::WaterRemapContact => self.water_remap_contact(),
+            Stage::ConstitutiveTwoPhase => self.constitutive_two_phase(dt),
         }
         Ok(())
     }
 }
 
 /// Columns: stress always (the internal force reads it; EOS laws keep −pI + 2ηD'); law state
-/// only if a law carries some; affine only for APIC. J lives in `volume`. Returns the law
-/// state length per point.
+/// only if a law carries some; affine only for APIC. J lives in `volume`. A two-phase scene
+/// also gets `pore_pressure`, `water_velocity` (the bodies' initial velocity for the points
+/// that carry water) and `porosity` (n0 for saturated points, 1 for water points, 0 for dry
+/// ones). Returns the law state length per point.
 fn allocate_columns<const D: usize>(
     store: &mut ParticleStore<D>,
     models: &[MaterialModel],
     num: &MpmNumerics,
+    two_phase: Option<&TwoPhase>,
 ) -> usize {
     let state_len = models.iter().map(|m| m.state_len).max().unwrap_or(0);
     store.allocate_optional(OptionalColumns {
         stress: true,
         plastic_state_len: state_len,
         affine: num.transfer == Transfer::Apic,
+        pore_pressure: two_phase.is_some(),
+        water_velocity: two_phase.is_some(),
         ..Default::default()
     });
+    if let Some(tp) = two_phase {
+        store.allocate(Column::Porosity, 0);
+        let porosity = store.porosity.as_mut().expect("just allocated");
+        let water_velocity = store.water_velocity.as_mut().expect("just allocated");
+        for i in 0..store.phase.len() {
+            let (n, carries) = match tp.carrier(store.phase[i], store.material[i]) {
+                Carrier::Dry => (0.0, false),
+                Carrier::Saturated(p) => (p.porosity, true),
+                Carrier::Water => (1.0, true),
+            };
+            porosity[i] = n;
+            if carries {
+                water_velocity[i] = store.velocity[i];
+            }
+        }
+    }
     state_len
 }
 

@@ -14,6 +14,12 @@ impl<const D: usize> Mpm<D> {
             .par_iter()
             .map(|v| v.norm())
             .reduce(|| 0.0, f64::max);
+        // Two-phase: the pore water may outrun its skeleton (the materials' wave speeds are
+        // the two-phase ones there, `crate::water::TwoPhase::wave_speed`).
+        let vmax = match (&self.water, &self.store.water_velocity) {
+            (Some(_), Some(w)) => w.par_iter().map(|v| v.norm()).reduce(|| vmax, f64::max),
+            _ => vmax,
+        };
         let c = self.models.iter().map(|m| m.wave_speed).fold(0.0, f64::max);
         let mut dt = self.num.cfl * self.dx / (c + vmax);
         // With the linear bulk viscosity Q = b1 c0 the stable step of a smoothed EOS material is

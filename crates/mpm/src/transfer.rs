@@ -230,6 +230,74 @@ impl<const D: usize> Stencil<D> {
             |row, _start, j, w, g, d| f(&row[j], w, g, d)
         );
     }
+    /// [`Self::for_each_mut`] over two node arrays of the same layout at once (the two-phase
+    /// scatter: solid nodes and water nodes), so the stencil is walked once for both fields.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn for_each_mut2<W>(
+        &self,
+        nodes: &mut [Node<D>],
+        water: &mut [W],
+        grid: &Layout<D>,
+        row_offset: usize,
+        inv_dx: f64,
+        xi: &SVector<f64, D>,
+        mut f: impl FnMut(&mut Node<D>, &mut W, f64, SVector<f64, D>, SVector<f64, D>),
+    ) {
+        stencil_rows!(
+            self,
+            grid,
+            row_offset,
+            inv_dx,
+            xi,
+            |start| (&mut nodes[start..start + 3], &mut water[start..start + 3]),
+            |row, _start, j, w, g, d| f(&mut row.0[j], &mut row.1[j], w, g, d)
+        );
+    }
+
+    /// [`Self::for_each_ref`] over two node arrays of the same layout at once (the two-phase
+    /// gathers).
+    #[inline(always)]
+    pub fn for_each_ref2<W>(
+        &self,
+        nodes: &[Node<D>],
+        water: &[W],
+        grid: &Layout<D>,
+        inv_dx: f64,
+        xi: &SVector<f64, D>,
+        mut f: impl FnMut(&Node<D>, &W, f64, SVector<f64, D>, SVector<f64, D>),
+    ) {
+        stencil_rows!(
+            self,
+            grid,
+            0,
+            inv_dx,
+            xi,
+            |start| (&nodes[start..start + 3], &water[start..start + 3]),
+            |row, _start, j, w, g, d| f(&row.0[j], &row.1[j], w, g, d)
+        );
+    }
+
+    /// [`Self::for_each_ref`] over any node array of the grid's layout (the water nodes).
+    #[inline(always)]
+    pub fn for_each_in<W>(
+        &self,
+        nodes: &[W],
+        grid: &Layout<D>,
+        inv_dx: f64,
+        xi: &SVector<f64, D>,
+        mut f: impl FnMut(&W, f64, SVector<f64, D>, SVector<f64, D>),
+    ) {
+        stencil_rows!(
+            self,
+            grid,
+            0,
+            inv_dx,
+            xi,
+            |start| &nodes[start..start + 3],
+            |row, _start, j, w, g, d| f(&row[j], w, g, d)
+        );
+    }
 }
 
 /// Points bucketed by axis-0 slab for the coloured scatter.
@@ -288,6 +356,39 @@ where
                 let row_offset = slab * SLAB_ROWS;
                 for &p in &slabs.order[slabs.start[slab]..slabs.start[slab + 1]] {
                     f(p as usize, chunk, row_offset);
+                }
+            });
+    }
+}
+
+/// [`scatter`] into two node arrays of the same layout (solid and water nodes of the
+/// two-phase grid): `f(point, solid chunk, water chunk, row_offset)`, the chunks covering the
+/// same rows of both arrays. Same colouring, same order, so as deterministic as [`scatter`].
+pub fn scatter2<const D: usize, W, F>(grid: &mut Grid<D>, water: &mut [W], slabs: &Slabs, f: F)
+where
+    W: Send,
+    F: Fn(usize, &mut [Node<D>], &mut [W], usize) + Sync,
+{
+    let row = grid.layout.stride[0];
+    let span = 2 * SLAB_ROWS * row;
+    debug_assert_eq!(water.len(), grid.nodes.len());
+    for colour in 0..2 {
+        let skip = colour * SLAB_ROWS * row;
+        if skip >= grid.nodes.len() {
+            continue;
+        }
+        grid.nodes[skip..]
+            .par_chunks_mut(span)
+            .zip(water[skip..].par_chunks_mut(span))
+            .enumerate()
+            .for_each(|(j, (chunk, wchunk))| {
+                let slab = 2 * j + colour;
+                if slab + 1 >= slabs.start.len() {
+                    return;
+                }
+                let row_offset = slab * SLAB_ROWS;
+                for &p in &slabs.order[slabs.start[slab]..slabs.start[slab + 1]] {
+                    f(p as usize, chunk, wchunk, row_offset);
                 }
             });
     }
