@@ -102,8 +102,23 @@ fn unknown_case_and_bad_override_are_exit_2() {
     let o = landslide(&["run", "no-such-case"], &d);
     assert_one_line_error(&o, &["no-such-case", "dam-break-2d"]);
     std::fs::write(d.join("ok.json"), small_scene("", "water")).unwrap();
+    // A bad flag is named as the flag, not blamed on the scene file.
     let o = landslide(&["run", "ok.json", "--dp", "-1"], &d);
-    assert_one_line_error(&o, &["ok.json", "dp"]);
+    assert_one_line_error(&o, &["--dp", "expected a positive number, got -1"]);
+    assert!(!stderr(&o).contains("ok.json"), "{}", stderr(&o));
+    let o = landslide(&["run", "ok.json", "--end-time", "0"], &d);
+    assert_one_line_error(&o, &["--end-time", "got 0"]);
+    // A spacing the scene cannot take names the flag it came from.
+    let o = landslide(&["run", "ok.json", "--dp", "1e308"], &d);
+    assert_one_line_error(
+        &o,
+        &[
+            "ok.json",
+            "bodies[0].shape",
+            "dp = 1e308",
+            "(with --dp 1e308)",
+        ],
+    );
 }
 
 fn check_run_folder(dir: &Path, method: &str) {
@@ -192,4 +207,58 @@ fn a_body_falling_out_of_the_domain_is_exit_3_with_outputs_kept() {
     assert!(summary["failure"]["snapshot"]
         .as_str()
         .is_some_and(|s| d.join("out").join(s).is_file()));
+}
+
+/// Issue 18 item 5: a scene beyond the machine is refused before anything is allocated, with
+/// the estimate in the one-line message (exit 2); `--allow-large` is named as the way out.
+#[test]
+fn costs_beyond_the_machine_are_refused_up_front() {
+    let d = tmp("costs");
+    let base: serde_json::Value = serde_json::from_str(common::WATER_COLUMN).unwrap();
+    let variant = |name: &str, f: &dyn Fn(&mut serde_json::Value)| {
+        let mut v = base.clone();
+        f(&mut v);
+        std::fs::write(d.join(name), v.to_string()).unwrap();
+    };
+    // An MPM cell of a micrometre over a 0.2 m column: ~4e10 grid nodes.
+    variant("cell.json", &|v| {
+        v["numerics"] = serde_json::json!({"mpm": {"cell_size": 1e-6}})
+    });
+    let o = landslide(&["run", "cell.json", "--method", "mpm"], &d);
+    assert_one_line_error(&o, &["cell.json", "grid nodes", "--allow-large"]);
+    // A million SPH wall layers.
+    variant("layers.json", &|v| {
+        v["numerics"] = serde_json::json!({"sph": {"boundary_layers": 1000000}})
+    });
+    let o = landslide(&["run", "layers.json", "--method", "sph"], &d);
+    assert_one_line_error(&o, &["layers.json", "wall particles", "memory"]);
+    // A snapshot every nanosecond: 5e7 output times.
+    variant("interval.json", &|v| {
+        v["output"]["interval"] = serde_json::json!(1e-9)
+    });
+    for m in ["sph", "mpm"] {
+        let o = landslide(&["run", "interval.json", "--method", m], &d);
+        assert_one_line_error(&o, &["interval.json", "output times", "output.interval"]);
+    }
+    // A density of 1e-300 makes the first MPM step ~1e-150 s.
+    variant("density.json", &|v| {
+        v["materials"]["water"]["density"] = serde_json::json!(1e-300)
+    });
+    let o = landslide(&["run", "density.json", "--method", "mpm"], &d);
+    assert_one_line_error(&o, &["density.json", "first stable time step", "steps"]);
+}
+
+/// Issue 18 item 6: the other method's `numerics` block is validated too.
+#[test]
+fn both_numerics_blocks_are_validated_whatever_the_method() {
+    let d = tmp("numerics-both");
+    let mut v: serde_json::Value = serde_json::from_str(common::WATER_COLUMN).unwrap();
+    v["numerics"] = serde_json::json!({"sph": {"cfl": "0.2"}});
+    std::fs::write(d.join("s.json"), v.to_string()).unwrap();
+    let o = landslide(&["run", "s.json", "--method", "mpm"], &d);
+    assert_one_line_error(&o, &["s.json", "numerics.sph.cfl"]);
+    v["numerics"] = serde_json::json!({"mpm": {"cell_sise": 0.1}});
+    std::fs::write(d.join("m.json"), v.to_string()).unwrap();
+    let o = landslide(&["run", "m.json", "--method", "sph"], &d);
+    assert_one_line_error(&o, &["m.json", "numerics.mpm.cell_sise", "unknown field"]);
 }
