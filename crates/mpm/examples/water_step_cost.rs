@@ -40,7 +40,8 @@ fn scene(dp: f64, saturated: bool) -> String {
 
 fn build(dp: f64, saturated: bool) -> Mpm<2> {
     let text = scene(dp, saturated);
-    let AnyScene::Two(s) = load_scene_str(&text, &SceneSource::new("cost.json", ".")).expect("scene")
+    let AnyScene::Two(s) =
+        load_scene_str(&text, &SceneSource::new("cost.json", ".")).expect("scene")
     else {
         panic!("2D scene");
     };

@@ -75,7 +75,10 @@ fn dry_and_water_only_scenes_build_no_two_phase_stage() {
         ("dry soil beside water", true, true),
     ] {
         let mpm = build(&scene2(&scene(soil, water, false)));
-        assert!(mpm.two_phase().is_none(), "{label}: a two-phase set-up was built");
+        assert!(
+            mpm.two_phase().is_none(),
+            "{label}: a two-phase set-up was built"
+        );
         for s in TWO_PHASE {
             assert!(!mpm.stages().contains(&s), "{label}: plan has {s:?}");
         }

@@ -105,7 +105,10 @@ fn submerged_slope_holds_below_the_friction_angle_and_flows_above() {
             theta.to_radians().tan() / PHI.to_radians().tan()
         );
         if holds {
-            assert!(v.abs() < 5e-3, "theta {theta} should hold, moves at {v} m/s");
+            assert!(
+                v.abs() < 5e-3,
+                "theta {theta} should hold, moves at {v} m/s"
+            );
         } else {
             assert!(v > 2e-2, "theta {theta} should flow, moves at {v} m/s");
         }
