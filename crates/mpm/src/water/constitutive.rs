@@ -52,7 +52,7 @@ pub struct CellMeans<const D: usize> {
     cell_of: Vec<u32>,
     increments: Vec<[f64; 2]>,
     gradient: Vec<SMatrix<f64, D, D>>,
-    sums: Vec<[f64; 3]>,
+    sums: Vec<[f64; 5]>,
 }
 
 impl<const D: usize> CellMeans<D> {
@@ -60,7 +60,7 @@ impl<const D: usize> CellMeans<D> {
         self.cell_of.capacity() * 4
             + self.increments.capacity() * 16
             + self.gradient.capacity() * std::mem::size_of::<SMatrix<f64, D, D>>()
-            + self.sums.capacity() * 24
+            + self.sums.capacity() * 40
     }
 }
 
@@ -175,18 +175,9 @@ impl<const D: usize> Mpm<D> {
                                     *grad = ls;
                                 }
                                 PressureSource::FullStress => {
-                                    let out = mm.law.update(
-                                        &StressInput {
-                                            velocity_gradient: ls,
-                                            dt,
-                                            stress: *sig,
-                                            pressure: 0.0,
-                                            density: *rho,
-                                        },
-                                        &mut s[..st_len],
-                                    );
-                                    *sig = out.stress;
-                                    *pres = -sig.trace() / 3.0;
+                                    // The law runs after the cell mean of tr L (step 3).
+                                    inc[1] = ls.trace();
+                                    *grad = ls;
                                 }
                             }
                         }
@@ -197,19 +188,25 @@ impl<const D: usize> Mpm<D> {
                             });
                             *vol *= det(&(identity + lw * dt));
                             *rho = mass[p] / *vol;
-                            *pw = (*pw - dt * kw * lw.trace()).max(0.0);
+                            // p_w keeps the volume's history (it may go below zero, a water
+                            // point expanded past its rest volume); the stress takes no
+                            // tension. Clamping p_w itself forgets the expansion, so an
+                            // expanded point never recompresses (measured: free water at
+                            // ρ/ρ0 = 0.5 and a blow-up in rzadkiewicz-2d at 0.58 s).
+                            *pw -= dt * kw * lw.trace();
+                            let p = pw.max(0.0);
                             let out = mm.law.update(
                                 &StressInput {
                                     velocity_gradient: lw,
                                     dt,
                                     stress: *sig,
-                                    pressure: *pw,
+                                    pressure: p,
                                     density: *rho,
                                 },
                                 &mut s[..st_len],
                             );
                             *sig = out.stress;
-                            *pres = *pw;
+                            *pres = p;
                         }
                     }
                 },
@@ -217,14 +214,19 @@ impl<const D: usize> Mpm<D> {
 
         // 2. Cell sums over the saturated points, serially in point order (deterministic).
         scratch.sums.clear();
-        scratch.sums.resize(grid.nodes.len(), [0.0; 3]);
+        scratch.sums.resize(grid.nodes.len(), [0.0; 5]);
         for p in 0..n_points {
             if let Carrier::Saturated(_) = setup.carrier(phase[p], material[p]) {
                 let c = &mut scratch.sums[scratch.cell_of[p] as usize];
                 let v = st.volume[p];
                 c[0] += v * scratch.increments[p][0];
-                c[1] += v * scratch.increments[p][1];
                 c[2] += v;
+                if models[material[p] as usize].source == PressureSource::EquationOfState {
+                    c[1] += v * scratch.increments[p][1];
+                } else {
+                    c[3] += v * scratch.increments[p][1];
+                    c[4] += v;
+                }
             }
         }
 
@@ -242,8 +244,26 @@ impl<const D: usize> Mpm<D> {
                     let c = sums[cell_of[p] as usize];
                     *pw = rho_w_g * (level - pos[p][D - 1]) + c[0] / c[2];
                     let mm = &models[material[p] as usize];
-                    if mm.source == PressureSource::EquationOfState {
-                        *pres = (c[1] / c[2]).max(0.0);
+                    if mm.source == PressureSource::FullStress {
+                        let mut l = gradient[p];
+                        let shift = (c[3] / c[4] - l.trace()) / D as f64;
+                        for a in 0..D {
+                            l[(a, a)] += shift;
+                        }
+                        let out = mm.law.update(
+                            &StressInput {
+                                velocity_gradient: l,
+                                dt,
+                                stress: *sig,
+                                pressure: 0.0,
+                                density: *rho,
+                            },
+                            &mut s[..mm.state_len],
+                        );
+                        *sig = out.stress;
+                        *pres = -sig.trace() / 3.0;
+                    } else {
+                        *pres = (c[1] / (c[2] - c[4])).max(0.0);
                         let out = mm.law.update(
                             &StressInput {
                                 velocity_gradient: gradient[p],
