@@ -13,9 +13,14 @@
 //!   pressure follows `ṗ′ = −M′ ∇·v_s` with `M′ = ρ_sat c0²` (the one-phase EOS stiffness) and
 //!   `p′ ≥ 0` (a granular skeleton carries no tension), and returns `σ′ = −p′ I + 2η D′`; the
 //!   point's `pressure` is p′ and its `density` the mixture's `m_s/V + n ρ_w`;
-//! * **water** (n = 1): `V ← V det(I + dt L_w)`, `ṗ_w = −K_w ∇·v_w` with `p_w ≥ 0` (free water
-//!   carries no tension: where it separates or splashes its pressure is that of the free
-//!   surface, 0), `σ = −p_w I + 2μ D′_w` from its (Newtonian) law;
+//! * **water** (n = 1): `V ← V det(I + dt L_w)`, `ṗ_w = −K_w ∇·v_w`, `σ = −max(p_w, p_cav) I
+//!   + 2μ D′_w` from its (Newtonian) law: free water carries tension down to cavitation
+//!   ([`super::CAVITATION_PRESSURE`], one atmosphere below gauge zero), and p_w itself is not
+//!   clamped, so it remembers an expansion and the point recompresses before it pushes again.
+//!   Measured with `p_w ≥ 0` (no tension, p_w clamped): free-water points ratcheted to
+//!   ρ/ρ0 = 0.5 and the driver stopped rzadkiewicz-2d at 0.58 s and rzadkiewicz-coulomb-2d
+//!   at 0.63 s; with the stress clamped at 0 but p_w not, submerged-column-2d still stopped so
+//!   at 1.15 s (a water point beside the soil drawing water in);
 //! * **dry**: as in a one-phase step (J, ρ = m/V, EOS pressure or the law's full stress),
 //!   without the volumetric smoothing (see the crate docs).
 //!
@@ -36,8 +41,19 @@
 //! cell's points start with (measured: 7 % of u0 in the Terzaghi isochrones from a smooth
 //! initial profile). Free water keeps its per-point pressure, as one-phase water does (a cell
 //! pressure leaves its intra-cell motion undamped).
+//!
+//! **One volumetric strain rate per cell for elastoplastic skeletons** (B-bar, Hughes 1980;
+//! Anura3D's strain smoothing): a Mohr–Coulomb or Drucker–Prager skeleton's law gets
+//! `L_s + (⟨tr L_s⟩_cell − tr L_s)/D · I`, the cell's volume-weighted mean volumetric rate
+//! in place of the point's own (the deviatoric part stays per point). Why: with the
+//! per-point rate the skeleton locked under water; measured at dp = 0.005 the
+//! submerged-column-2d front stood at 0.077 m after 0.5 s (from 0.075) and a 40° submerged
+//! layer on a φ = 35° slope moved at 1.3 mm/s, while the same column with a Coulomb-yield
+//! skeleton (whose p′ was already a cell mean) collapsed; with the cell-mean rate the
+//! Mohr–Coulomb column's front is at 0.223 m at 0.6 s, and the Terzaghi, at-rest and
+//! drained/undrained tests are within their tolerances as before.
 
-use super::{Carrier, MIN_POROSITY};
+use super::{Carrier, CAVITATION_PRESSURE, MIN_POROSITY};
 use crate::constitutive::det;
 use crate::solver::Mpm;
 use landslide_rheology::{PressureSource, Rheology, StressInput};
@@ -194,7 +210,7 @@ impl<const D: usize> Mpm<D> {
                             // expanded point never recompresses (measured: free water at
                             // ρ/ρ0 = 0.5 and a blow-up in rzadkiewicz-2d at 0.58 s).
                             *pw -= dt * kw * lw.trace();
-                            let p = pw.max(0.0);
+                            let p = pw.max(CAVITATION_PRESSURE);
                             let out = mm.law.update(
                                 &StressInput {
                                     velocity_gradient: lw,

@@ -40,6 +40,13 @@ pub const UNDRAINED_STIFFNESS_RATIO: f64 = 20.0;
 /// (n = 1 − (1 − n0)/J ≤ 0 would need J ≤ 1 − n0): the pore-pressure rate divides by n.
 pub const MIN_POROSITY: f64 = 1e-3;
 
+/// Most tension free water carries (Pa, gauge): one standard atmosphere, where the absolute
+/// pressure reaches zero and water at laboratory temperature cavitates (its vapour pressure,
+/// 2–3 kPa, is neglected). One-phase water carries tension too (its Tait EOS reaches −ρ0c0²/γ).
+/// Without any, a free-water point next to soil that draws water in expands unresisted
+/// (measured: ρ/ρ0 = 0.5 and the run stopped, submerged-column-2d at 1.15 s).
+pub const CAVITATION_PRESSURE: f64 = -101_325.0;
+
 /// What the points of one material carry.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Carrier {
