@@ -13,9 +13,10 @@
 //!   pressure follows `ṗ′ = −M′ ∇·v_s` with `M′ = ρ_sat c0²` (the one-phase EOS stiffness) and
 //!   `p′ ≥ 0` (a granular skeleton carries no tension), and returns `σ′ = −p′ I + 2η D′`; the
 //!   point's `pressure` is p′ and its `density` the mixture's `m_s/V + n ρ_w`;
-//! * **water** (n = 1): `V ← V det(I + dt L_w)`, `ṗ_w = −K_w ∇·v_w`, `σ = −max(p_w, p_cav) I
-//!   + 2μ D′_w` from its (Newtonian) law: free water carries tension down to cavitation
-//!   ([`super::CAVITATION_PRESSURE`], one atmosphere below gauge zero), and p_w itself is not
+//! * **water** (n = 1): `V ← V det(I + dt L_w)`, `ṗ_w = −K_w ∇·v_w`,
+//!   `σ = −max(p_w, p_cav) I + 2μ D′_w` from its (Newtonian) law: free water carries
+//!   tension down to cavitation ([`super::CAVITATION_PRESSURE`], one atmosphere below gauge
+//!   zero), and p_w itself is not
 //!   clamped, so it remembers an expansion and the point recompresses before it pushes again.
 //!   Measured with `p_w ≥ 0` (no tension, p_w clamped): free-water points ratcheted to
 //!   ρ/ρ0 = 0.5 and the driver stopped rzadkiewicz-2d at 0.58 s and rzadkiewicz-coulomb-2d
