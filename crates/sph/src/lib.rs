@@ -130,9 +130,11 @@
 //! Memory: 437 B a particle of solver heap (`Sph::heap_bytes`), peak RSS 817 B a particle at
 //! 90 234 particles (dp 0.005). Details and all commands: `crates/sph/README.md`.
 
+pub mod geostatic;
 pub mod kernel;
 pub mod numerics;
 pub mod pass;
+pub mod pore;
 pub mod solver;
 pub mod stress;
 pub mod walls;

@@ -7,7 +7,20 @@
 //! outputs (no scatter, no atomics), so results are bit-identical for any thread count.
 //! What a scene does not need is removed at compile time through the const-generic flags
 //! (`STRESS`: full-stress laws, `GRAD`: velocity gradient, `SLIP`: slip/friction walls,
-//! `VISC`: viscous stress of EOS laws), chosen once per pass, never per pair.
+//! `VISC`: viscous stress of EOS laws, `MULTI`: the soil–water form), chosen once per pass,
+//! never per pair.
+//!
+//! **Multiphase form** (`MULTI`, scenes with saturated soil; [`interact_multi`]): the pressure
+//! and stress terms are `Σ_j m_j (σ_i + σ_j)/(ρ_i ρ_j)·∇W = (1/ρ_i) Σ_j V_j (σ_i + σ_j)·∇W`
+//! (DualSPHysics' form, used by Fourtakas & Rogers 2016 for liquid–sediment flows), which
+//! vanishes for a uniform stress over a full support whatever the densities of the
+//! neighbours (`Σ_j V_j ∇W ≈ 0`), so a density jump of 1.3–2.7 across the interface leaves
+//! no spurious force; the viscous pair viscosity between two materials is the harmonic mean
+//! `2 η_i η_j/(η_i + η_j)` (Hu & Adams 2006); the velocity gradient of a particle sums over
+//! its own phase and the walls only (the water–soil velocity jump is the interface's slip,
+//! not a deformation of either); and each particle computes only the terms its own law
+//! needs (velocity gradient for soil laws, viscous term where its apparent viscosity is
+//! non-zero: with the harmonic mean a particle with η = 0 feels no viscous force at all).
 
 use crate::kernel::{Kernel, Shape};
 use landslide_core::neighbour::{NeighbourList, Periodic};
@@ -24,20 +37,27 @@ pub struct Pd<const D: usize> {
     pub rho: f64,
     /// m/ρ.
     pub vol: f64,
-    /// p/ρ².
+    /// p/ρ² (standard form); p itself in the multiphase form (`MULTI`), whose pair factor
+    /// 1/(ρ_i ρ_j) the pass applies.
     pub pr2: f64,
     /// The particle's own term in its pairs with wall particles: p/ρ² for EOS laws,
-    /// max(p, 0)/ρ² for full-stress laws (a wall pushes, it never pulls; see `moving_particle`).
+    /// max(p, 0)/ρ² for full-stress laws (a wall pushes, it never pulls; see `moving_particle`);
+    /// without the 1/ρ² in the multiphase form.
     pub pw2: f64,
     /// Sound speed of the particle's material.
     pub c: f64,
     /// 1 for moving particles and no-slip walls, 0 for slip/friction walls.
     pub full: f64,
-    /// Diffusion group: material index for moving particles, `u32::MAX` for walls.
+    /// Diffusion group: material index for moving particles, `u32::MAX` for walls; in
+    /// multiphase scenes water particles also carry [`WATER_BIT`].
     pub group: u32,
     /// 0 for dry Adami walls (beyond the material's free surface: no pressure force), else 1.
     pub wet: f32,
 }
+
+/// Bit of `Pd::group` that marks water particles in multiphase scenes (material indices are
+/// far below it), so a pair's phases are compared without another field.
+pub const WATER_BIT: u32 = 1 << 30;
 
 impl<const D: usize> Pd<D> {
     /// Is the particle a fixed wall particle.
@@ -68,7 +88,8 @@ impl<const D: usize> Default for Pd<D> {
 /// Read-only per-particle inputs of the pass (all indexed like the store).
 pub struct PassInput<'a, const D: usize> {
     pub pd: &'a [Pd<D>],
-    /// σ/ρ² of full-stress particles, −p/ρ² I of the others (D×D block; `STRESS` only).
+    /// σ/ρ² of full-stress particles, −p/ρ² I of the others (D×D block; `STRESS` only);
+    /// without the 1/ρ² (total stress σ′ − p_w I of saturated soil) in the multiphase form.
     pub sr2: &'a [SMatrix<f64, D, D>],
     /// Velocity for the viscous term and the velocity gradient: own velocity for moving
     /// particles, no-slip ghost velocity for walls (`VISC` or `GRAD` only).
@@ -87,8 +108,11 @@ pub struct PassInput<'a, const D: usize> {
     pub fs: &'a [bool],
     /// Stress over ρ² in the pairs of full-stress particles with walls: compressive part of
     /// the particle's own stress, and of the wall's extrapolated stress
-    /// (`stress::wall_pair_stress`; `STRESS` only).
+    /// (`stress::wall_pair_stress`; `STRESS` only); without the 1/ρ² in the multiphase form.
     pub wc: &'a [SMatrix<f64, D, D>],
+    /// Multiphase form only: the particle's law needs its velocity gradient (an active EOS
+    /// law or a full-stress law; empty otherwise).
+    pub needs_grad: &'a [bool],
 }
 
 /// Constants of the pass.
@@ -177,7 +201,55 @@ pub fn interact<
             if inp.pd[i].wall() {
                 *o = wall_particle::<D, S>(i, inp, nl, prm);
             } else {
-                *o = moving_particle::<D, S, STRESS, GRAD, SLIP, VISC>(i, inp, nl, prm, l);
+                *o = moving_particle::<D, S, STRESS, GRAD, SLIP, VISC, false>(i, inp, nl, prm, l);
+            }
+        });
+}
+
+/// Run the multiphase pass (`MULTI`) for every particle: each moving particle computes the
+/// velocity gradient only if its law needs it (`needs_grad`, and the pass asks for `GRAD`)
+/// and the viscous term only if its apparent viscosity is non-zero (`eta`; empty = none).
+/// Particles that skip the gradient get L = 0 (never read).
+pub fn interact_multi<
+    const D: usize,
+    S: Shape,
+    const STRESS: bool,
+    const GRAD: bool,
+    const SLIP: bool,
+>(
+    inp: &PassInput<'_, D>,
+    nl: &NeighbourList,
+    prm: &PassParams<D>,
+    out: &mut [Deriv<D>],
+    vgrad: &mut [SMatrix<f64, D, D>],
+) {
+    out.par_iter_mut()
+        .zip(vgrad.par_iter_mut())
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(i, (o, l))| {
+            if inp.pd[i].wall() {
+                *o = wall_particle::<D, S>(i, inp, nl, prm);
+                return;
+            }
+            let grad = GRAD && inp.needs_grad[i];
+            let visc = inp.eta.get(i).is_some_and(|&e| e > 0.0);
+            *o = match (grad, visc) {
+                (false, false) => {
+                    moving_particle::<D, S, STRESS, false, SLIP, false, true>(i, inp, nl, prm, l)
+                }
+                (false, true) => {
+                    moving_particle::<D, S, STRESS, false, SLIP, true, true>(i, inp, nl, prm, l)
+                }
+                (true, false) => {
+                    moving_particle::<D, S, STRESS, true, SLIP, false, true>(i, inp, nl, prm, l)
+                }
+                (true, true) => {
+                    moving_particle::<D, S, STRESS, true, SLIP, true, true>(i, inp, nl, prm, l)
+                }
+            };
+            if !grad {
+                *l = SMatrix::zeros();
             }
         });
 }
@@ -219,6 +291,7 @@ fn moving_particle<
     const GRAD: bool,
     const SLIP: bool,
     const VISC: bool,
+    const MULTI: bool,
 >(
     i: usize,
     inp: &PassInput<'_, D>,
@@ -245,6 +318,8 @@ fn moving_particle<
     let mut diff = 0.0;
     let mut visc: f64 = 0.0;
     let mut acc = SVector::<f64, D>::zeros();
+    // Multiphase form: Σ_j V_j (σ_i + σ_j)·∇W, divided by ρ_i after the sum.
+    let mut acc_v = SVector::<f64, D>::zeros();
     let mut acc_slip = SVector::<f64, D>::zeros();
     let mut nsum = SVector::<f64, D>::zeros();
     let mut musum = 0.0;
@@ -289,26 +364,48 @@ fn moving_particle<
         } else {
             SVector::zeros()
         };
-        let force = if STRESS {
-            if pj.group == pi.group {
-                support += pj.vol * prm.kernel.w_of::<S>(r);
-            }
-            if pj.wall() && fsi {
-                // Full-stress particle against a wall: the compressive parts of its own stress
-                // and of the wall's extrapolated stress (see `stress::wall_pair_stress`): the
-                // particle's own term cancels over a full support as in the interior, and
-                // neither side pulls. (With σ_i in this pair under tension, the one-sided wall
-                // sum pulled the toe particle of mediterranean-2d *into* the seabed.)
-                wall_pair - gw * pi_ij
-            } else if pj.wall() {
-                gw * (-(pi.pw2 * wet + pj.pr2) - pi_ij)
+        if MULTI {
+            // (σ_i + σ_j) V_j ∇W (pr2, sr2, wc hold stresses without 1/ρ²); the artificial
+            // viscosity keeps its m_j form. Same pair choices as the standard form below.
+            let stress_term = if STRESS {
+                if pj.group == pi.group {
+                    support += pj.vol * prm.kernel.w_of::<S>(r);
+                }
+                if pj.wall() && fsi {
+                    wall_pair
+                } else if pj.wall() {
+                    gw * (-(pi.pw2 * wet + pj.pr2))
+                } else {
+                    (sri * wet + inp.sr2[j]) * gw
+                }
             } else {
-                (sri * wet + inp.sr2[j]) * gw - gw * pi_ij
-            }
+                gw * (-(pi.pr2 * wet + pj.pr2))
+            };
+            acc_v += stress_term * (pj.vol * full);
+            acc -= gw * (pi_ij * pj.m * full);
         } else {
-            gw * (-(pi.pr2 * wet + pj.pr2) - pi_ij)
-        };
-        acc += force * (pj.m * full);
+            let force = if STRESS {
+                if pj.group == pi.group {
+                    support += pj.vol * prm.kernel.w_of::<S>(r);
+                }
+                if pj.wall() && fsi {
+                    // Full-stress particle against a wall: the compressive parts of its own
+                    // stress and of the wall's extrapolated stress (see
+                    // `stress::wall_pair_stress`): the particle's own term cancels over a full
+                    // support as in the interior, and neither side pulls. (With σ_i in this pair
+                    // under tension, the one-sided wall sum pulled the toe particle of
+                    // mediterranean-2d *into* the seabed.)
+                    wall_pair - gw * pi_ij
+                } else if pj.wall() {
+                    gw * (-(pi.pw2 * wet + pj.pr2) - pi_ij)
+                } else {
+                    (sri * wet + inp.sr2[j]) * gw - gw * pi_ij
+                }
+            } else {
+                gw * (-(pi.pr2 * wet + pj.pr2) - pi_ij)
+            };
+            acc += force * (pj.m * full);
+        }
         if VISC || GRAD {
             // Viscous velocity difference: walls contribute their no-slip ghost velocity.
             let dvg = vgi - inp.vg[j];
@@ -317,7 +414,20 @@ fn moving_particle<
                 // (Shao & Lo 2003): Σ m_j (η_i + η_j)/(ρ_i ρ_j) (x_ij·∇W)/(r² + η²) v_ij,
                 // x_ij·∇W = f r². A wall takes the material's own viscosity.
                 let etaj = if pj.wall() { etai } else { inp.eta[j] };
-                acc += dvg * (pj.m * full * (etai + etaj) / (pi.rho * pj.rho) * f * r2 * inv_r2e);
+                // Multiphase: between two materials the pair viscosity is the harmonic mean
+                // (Hu & Adams 2006), 2·η̄ = 4 η_i η_j/(η_i + η_j): a nearly inviscid water
+                // next to a viscoplastic sand shears freely instead of being glued to it.
+                let eta_pair = if MULTI && pj.group != pi.group {
+                    let s = etai + etaj;
+                    if s > 0.0 {
+                        4.0 * etai * etaj / s
+                    } else {
+                        0.0
+                    }
+                } else {
+                    etai + etaj
+                };
+                acc += dvg * (pj.m * full * eta_pair / (pi.rho * pj.rho) * f * r2 * inv_r2e);
             }
             if GRAD {
                 // L = Σ V_j (v_j − v_i) ⊗ ∇W, B = Σ V_j (x_j − x_i) ⊗ ∇W (Bonet & Lok 1999).
@@ -336,7 +446,13 @@ fn moving_particle<
                 } else {
                     dvg
                 };
-                let wg = pj.vol;
+                // Multiphase: own phase and walls only (the water–soil velocity jump is the
+                // interface's slip, not a deformation of the particle's material).
+                let wg = if MULTI && !pj.wall() && (pi.group ^ pj.group) & WATER_BIT != 0 {
+                    0.0
+                } else {
+                    pj.vol
+                };
                 a_m -= dvg * gw.transpose() * wg;
                 b_m -= dx * gw.transpose() * wg;
             }
@@ -348,10 +464,12 @@ fn moving_particle<
         if SLIP {
             // Slip and friction walls: normal pressure force only (projected after the sum).
             let slip = 1.0 - full;
+            // (Multiphase: V_j instead of m_j; the sum is divided by ρ_i below.)
+            let w_j = if MULTI { pj.vol } else { pj.m };
             acc_slip += if fsi {
-                wall_pair * (pj.m * slip)
+                wall_pair * (w_j * slip)
             } else {
-                gw * (-(pi.pw2 * wet + pj.pr2) * pj.m * slip)
+                gw * (-(pi.pw2 * wet + pj.pr2) * w_j * slip)
             };
             nsum += inp.normal[j] * (-f * slip);
             musum += inp.mu[j] * (-f);
@@ -364,6 +482,10 @@ fn moving_particle<
             let drho_t = (pi.rho - pj.rho) - khi * prm.gravity.dot(&dx);
             diff += same * pj.vol * drho_t * f * r2 * inv_r2e;
         }
+    }
+    if MULTI {
+        acc += acc_v / pi.rho;
+        acc_slip /= pi.rho;
     }
     let mut a = acc + prm.gravity;
     if SLIP && wslip > 0.0 {

@@ -35,12 +35,18 @@ pub struct LawParams {
 /// Apparent viscosities `eta` of EOS laws (viscous and viscoplastic laws are rate laws: the
 /// law sees the velocity gradient and the EOS pressure, and its deviatoric stress is
 /// `2 η D'`), capped at `η_cap`. Returns max η/ρ over particles (viscous time-step bound).
+///
+/// With `pore` (multiphase scenes: the pore pressure of saturated soil, 0 elsewhere) the law
+/// sees the effective pressure `p′ = p − p_w`, so a pressure-dependent yield stress
+/// (`coulomb_yield`: τy = c + p′ tanφ) carries the skeleton's strength, not the water's.
+#[allow(clippy::too_many_arguments)]
 pub fn update_eos_laws<const D: usize>(
     laws: &[LawParams],
     material: &[u16],
     is_wall: &[bool],
     lgrad: &[SMatrix<f64, D, D>],
     pressure: &[f64],
+    pore: Option<&[f64]>,
     density: &[f64],
     dt: f64,
     eta: &mut [f64],
@@ -54,7 +60,10 @@ pub fn update_eos_laws<const D: usize>(
                 *e = 0.0;
                 return 0.0;
             }
-            let p = pressure[i];
+            let p = match pore {
+                None => pressure[i],
+                Some(pw) => pressure[i] - pw[i],
+            };
             let s3 = Matrix3::identity() * (-p);
             let input = StressInput {
                 velocity_gradient: lgrad[i],
@@ -183,6 +192,10 @@ pub fn artificial_stress<const D: usize>(
 /// `mean_only`: `σ_i ← σ_i + (tr σ̄_i − tr σ_i)/3 · I`, the volumetric analogue of the MPM
 /// solver's volumetric smoothing; see `SphNumerics::deviatoric_smoothing_interval` for why the
 /// deviator is smoothed only now and then.
+///
+/// `empty` (multiphase scenes: the water particles) marks neighbours that count as empty space
+/// (σ = 0), not as other material: under water the skeleton's effective stress is
+/// traction-free at the soil surface, the water carrying only the pore pressure.
 #[allow(clippy::too_many_arguments)]
 pub fn smooth_stress<const D: usize>(
     kernel: &Kernel,
@@ -191,6 +204,7 @@ pub fn smooth_stress<const D: usize>(
     vol: &[f64],
     material: &[u16],
     is_full_stress: &[bool],
+    empty: Option<&[bool]>,
     periodic: &Option<Periodic>,
     mean_only: bool,
     stress: &mut [Matrix3<f64>],
@@ -209,6 +223,9 @@ pub fn smooth_stress<const D: usize>(
             let mut other = 0.0;
             for &j in nl.of(i) {
                 let j = j as usize;
+                if empty.is_some_and(|e| e[j]) {
+                    continue;
+                }
                 let wij = kernel.w(crate::pass::delta(periodic, &x[i], &x[j]).norm()) * vol[j];
                 if !is_full_stress[j] || material[j] != material[i] {
                     other += wij;
@@ -271,6 +288,8 @@ fn compressive_block<const D: usize>(s: &Matrix3<f64>) -> SMatrix<f64, D, D> {
 ///   positive), so a wall below the material carries the overburden of the layer between;
 /// * anything else: zero (EOS particles keep their scalar wall pressures).
 ///
+/// `over_rho2 = false` (the multiphase pair form) leaves out the division by ρ².
+///
 /// Why a tensor: a full-stress particle next to a wall sums its own σ_i over its material
 /// neighbours and its wall neighbours. If the wall pairs carry only pressures, that sum does
 /// not cancel (σ_yy ≠ −p under K0 ≠ 1), the remainder pulls the particle into the wall, the
@@ -289,6 +308,7 @@ pub fn wall_pair_stress<const D: usize>(
     gravity: &SVector<f64, D>,
     periodic: &Option<Periodic>,
     stress: &[Matrix3<f64>],
+    over_rho2: bool,
     out: &mut Vec<SMatrix<f64, D, D>>,
 ) {
     out.resize(x.len(), SMatrix::zeros());
@@ -297,7 +317,11 @@ pub fn wall_pair_stress<const D: usize>(
         .with_min_len(512)
         .for_each(|(i, wc)| {
             *wc = SMatrix::zeros();
-            let rho2 = density[i] * density[i];
+            let rho2 = if over_rho2 {
+                density[i] * density[i]
+            } else {
+                1.0
+            };
             if is_full_stress[i] {
                 *wc = compressive_block::<D>(&stress[i]) / rho2;
                 return;
@@ -360,7 +384,9 @@ mod tests {
         let vol = vec![1.0; x.len()];
         let mat = vec![0u16; x.len()];
         let mut s = vec![sigma0(); x.len()];
-        smooth_stress(&kernel, &nl, &x, &vol, &mat, &fs, &None, false, &mut s);
+        smooth_stress(
+            &kernel, &nl, &x, &vol, &mat, &fs, None, &None, false, &mut s,
+        );
         // Interior and first row above the walls: the plain Shepard average of a uniform
         // field is the field; the lattice sum Σ V W differs from 1 by < 1 % (partition of
         // unity of Wendland C2 at h = 1.41 dp), which is the tolerance.
@@ -396,9 +422,13 @@ mod tests {
             .map(|i| sigma0() * (1.0 + 0.5 * ((i % 12 + i / 12) % 2) as f64))
             .collect();
         let mut full = field.clone();
-        smooth_stress(&kernel, &nl, &x, &vol, &mat, &fs, &None, false, &mut full);
+        smooth_stress(
+            &kernel, &nl, &x, &vol, &mat, &fs, None, &None, false, &mut full,
+        );
         let mut mean = field.clone();
-        smooth_stress(&kernel, &nl, &x, &vol, &mat, &fs, &None, true, &mut mean);
+        smooth_stress(
+            &kernel, &nl, &x, &vol, &mat, &fs, None, &None, true, &mut mean,
+        );
         let dev = |m: &Matrix3<f64>| m - Matrix3::identity() * (m.trace() / 3.0);
         for i in [at(7, 6), at(7, 7), at(11, 3)] {
             assert!((dev(&mean[i]) - dev(&field[i])).norm() < 1e-12);

@@ -139,6 +139,12 @@ impl<const D: usize> Sph<D> {
         let wall = &mats.params[mats.wall];
         let periodic = self.periodic;
         let stress = st.stress.as_deref();
+        // Multiphase: saturated full-stress soil adds its pore pressure to −tr σ′/3.
+        let pore = if self.flags.multi {
+            st.pore_pressure.as_deref()
+        } else {
+            None
+        };
         let (phase, material, position) = (&st.phase, &st.material, &st.position);
         // Moving particles first (walls read them).
         st.pressure
@@ -150,6 +156,11 @@ impl<const D: usize> Sph<D> {
                 if phase[i] != Phase::Boundary {
                     let mp = &mats.params[material[i] as usize];
                     *p = mp.pressure(rho, stress.map(|s| &s[i]));
+                    if let Some(pw) = pore {
+                        if mp.full_stress && mp.pore {
+                            *p += pw[i];
+                        }
+                    }
                 }
             });
         let nl = &self.lists.list;
@@ -200,7 +211,8 @@ impl<const D: usize> Sph<D> {
         self.work.wall_state = walls;
     }
 
-    /// Stresses of full-stress particles in their wall pairs (`stress::wall_pair_stress`).
+    /// Stresses of full-stress particles in their wall pairs (`stress::wall_pair_stress`); in
+    /// multiphase scenes of the total stresses (σ′ − p_w I of saturated soil), without 1/ρ².
     pub(super) fn wall_pair_stress(&mut self) {
         let st = &self.store;
         let Some(stress) = st.stress.as_deref() else {
@@ -209,6 +221,8 @@ impl<const D: usize> Sph<D> {
         let (mats, w) = (&self.mats, &mut self.work);
         w.fs.clear();
         w.fs.extend((0..st.len()).map(|i| mats.is_full_stress(st.phase[i], st.material[i])));
+        let multi = self.flags.multi;
+        let stress = if multi { &w.total[..] } else { stress };
         wall_pair_stress(
             &self.kernel,
             &self.lists.list,
@@ -219,6 +233,7 @@ impl<const D: usize> Sph<D> {
             &self.gravity,
             &self.periodic,
             stress,
+            !multi,
             &mut w.wc,
         );
     }

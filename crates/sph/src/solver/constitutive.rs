@@ -32,6 +32,11 @@ impl<const D: usize> Sph<D> {
                 &self.work.is_wall,
                 &self.vgrad,
                 &st.pressure,
+                if self.flags.multi {
+                    st.pore_pressure.as_deref()
+                } else {
+                    None
+                },
                 &st.density,
                 dt,
                 &mut self.cols.eta,
@@ -79,6 +84,7 @@ impl<const D: usize> Sph<D> {
                 &st.volume,
                 &st.material,
                 &self.work.fs,
+                self.flags.multi.then_some(&self.work.is_water[..]),
                 &self.periodic,
                 mean_only,
                 stress,

@@ -1,11 +1,11 @@
 //! The `Interact` stage: the pass of `pass.rs` in the variant the scene needs (chosen once
-//! per pass from `Flags`), then the local damping of the moving particles' accelerations and
-//! the maxima the time-step rule reads.
+//! per pass from `Flags`; the multiphase form in scenes with saturated soil), then the local
+//! damping of the moving particles' accelerations and the maxima the time-step rule reads.
 
 use super::Sph;
 use crate::kernel::{Cubic, KernelKind, Wendland};
 use crate::numerics::{BoundaryModel, DensityDiffusion};
-use crate::pass::{interact, Deriv, PassInput, PassParams};
+use crate::pass::{interact, interact_multi, Deriv, PassInput, PassParams};
 use landslide_core::damping::cundall;
 use nalgebra::SVector;
 use rayon::prelude::*;
@@ -25,6 +25,7 @@ impl<const D: usize> Sph<D> {
             khyd: &self.work.khyd,
             fs: &self.work.fs,
             wc: &self.work.wc,
+            needs_grad: &self.work.needs_grad,
         };
         let h = self.kernel.h;
         let f = self.flags;
@@ -46,37 +47,84 @@ impl<const D: usize> Sph<D> {
             wall_continuity: self.num.boundary == BoundaryModel::Dynamic,
             periodic: self.periodic,
         };
+        // The velocity gradient is only requested when a stress term needs it.
+        let grad = grad && f.stress;
         let (d, l, nl) = (&mut self.deriv, &mut self.vgrad, &self.lists.list);
-        macro_rules! run {
-            ($s:expr, $g:expr, $sl:expr, $v:expr) => {
+        macro_rules! run_multi {
+            ($s:expr, $g:expr, $sl:expr) => {
                 match prm.kernel.kind {
                     KernelKind::WendlandC2 => {
-                        interact::<D, Wendland, $s, $g, $sl, $v>(&inp, nl, &prm, d, l)
+                        interact_multi::<D, Wendland, $s, $g, $sl>(&inp, nl, &prm, d, l)
                     }
                     KernelKind::CubicSpline => {
-                        interact::<D, Cubic, $s, $g, $sl, $v>(&inp, nl, &prm, d, l)
+                        interact_multi::<D, Cubic, $s, $g, $sl>(&inp, nl, &prm, d, l)
                     }
                 }
             };
         }
-        // The velocity gradient is only requested when a stress term needs it.
-        let grad = grad && f.stress;
-        match (f.full, grad, f.slip, f.eos_dev) {
-            (false, false, false, false) => run!(false, false, false, false),
-            (false, false, true, false) => run!(false, false, true, false),
-            (false, false, false, true) => run!(false, false, false, true),
-            (false, false, true, true) => run!(false, false, true, true),
-            (false, true, false, _) => run!(false, true, false, true),
-            (false, true, true, _) => run!(false, true, true, true),
-            (true, false, false, false) => run!(true, false, false, false),
-            (true, false, true, false) => run!(true, false, true, false),
-            (true, false, false, true) => run!(true, false, false, true),
-            (true, false, true, true) => run!(true, false, true, true),
-            (true, true, false, false) => run!(true, true, false, false),
-            (true, true, true, false) => run!(true, true, true, false),
-            (true, true, false, true) => run!(true, true, false, true),
-            (true, true, true, true) => run!(true, true, true, true),
+        if f.multi {
+            // Per particle: the velocity gradient where its law needs it, the viscous term
+            // where its apparent viscosity is non-zero (`pass::interact_multi`).
+            match (f.full, grad, f.slip) {
+                (false, false, false) => run_multi!(false, false, false),
+                (false, false, true) => run_multi!(false, false, true),
+                (false, true, false) => run_multi!(false, true, false),
+                (false, true, true) => run_multi!(false, true, true),
+                (true, false, false) => run_multi!(true, false, false),
+                (true, false, true) => run_multi!(true, false, true),
+                (true, true, false) => run_multi!(true, true, false),
+                (true, true, true) => run_multi!(true, true, true),
+            }
+        } else {
+            interact_standard(f, grad, &inp, &prm, nl, d, l);
         }
+        self.finish_interact();
+    }
+}
+
+/// The standard pass (scenes without saturated soil), in the variant of `Flags`.
+fn interact_standard<const D: usize>(
+    f: super::plan::Flags,
+    grad: bool,
+    inp: &PassInput<'_, D>,
+    prm: &PassParams<D>,
+    nl: &landslide_core::neighbour::NeighbourList,
+    d: &mut [Deriv<D>],
+    l: &mut [nalgebra::SMatrix<f64, D, D>],
+) {
+    macro_rules! run {
+        ($s:expr, $g:expr, $sl:expr, $v:expr) => {
+            match prm.kernel.kind {
+                KernelKind::WendlandC2 => {
+                    interact::<D, Wendland, $s, $g, $sl, $v>(inp, nl, prm, d, l)
+                }
+                KernelKind::CubicSpline => {
+                    interact::<D, Cubic, $s, $g, $sl, $v>(inp, nl, prm, d, l)
+                }
+            }
+        };
+    }
+    match (f.full, grad, f.slip, f.eos_dev) {
+        (false, false, false, false) => run!(false, false, false, false),
+        (false, false, true, false) => run!(false, false, true, false),
+        (false, false, false, true) => run!(false, false, false, true),
+        (false, false, true, true) => run!(false, false, true, true),
+        (false, true, false, _) => run!(false, true, false, true),
+        (false, true, true, _) => run!(false, true, true, true),
+        (true, false, false, false) => run!(true, false, false, false),
+        (true, false, true, false) => run!(true, false, true, false),
+        (true, false, false, true) => run!(true, false, false, true),
+        (true, false, true, true) => run!(true, false, true, true),
+        (true, true, false, false) => run!(true, true, false, false),
+        (true, true, true, false) => run!(true, true, true, false),
+        (true, true, false, true) => run!(true, true, false, true),
+        (true, true, true, true) => run!(true, true, true, true),
+    }
+}
+
+impl<const D: usize> Sph<D> {
+    /// After a pass: local damping and the time-step maxima.
+    fn finish_interact(&mut self) {
         if self.num.damping > 0.0 {
             local_damping(
                 self.num.damping,

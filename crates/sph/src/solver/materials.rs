@@ -2,7 +2,11 @@
 //! negligible viscous stress), the walls' material, and the hydrostatic start.
 //!
 //! Sound speed c0: the P-wave speed of elastoplastic laws, the EOS's own `sound_speed` if it
-//! fixes one, else `coefsound·√(|g| H)` with H the height of the moving material.
+//! fixes one, else `coefsound·√(|g| H)` with H the height of the moving material. In a scene
+//! with saturated soil every EOS phase (water and EOS soils) takes one sound speed, the
+//! largest of these over all materials: the time step is bounded by the largest anyway
+//! (`dt ∝ h/c_max`), so it costs nothing and keeps each phase's relative compression
+//! p/(ρ0 c²) at or below what its own choice would give.
 
 use crate::numerics::{DensityDiffusion, SphNumerics};
 use crate::stress::LawParams;
@@ -20,6 +24,10 @@ pub(super) struct MatParams {
     pub full_stress: bool,
     /// Fourtakas hydrostatic factor ρ0/c0² (0 with Molteni).
     pub khyd: f64,
+    /// Saturated soil in a multiphase scene: its laws read the effective stress (the pore
+    /// pressure is added to the total pressure of full-stress laws, subtracted from the EOS
+    /// pressure of pressure-dependent EOS laws).
+    pub pore: bool,
 }
 
 impl MatParams {
@@ -56,6 +64,8 @@ pub(super) struct Materials {
     pub params: Vec<MatParams>,
     /// Law parameters per material (no walls' entry).
     pub laws: Vec<LawParams>,
+    /// Material names (no walls' entry).
+    pub names: Vec<String>,
     pub wall: usize,
     /// The material of most moving particles: the walls take its density and index.
     pub major: usize,
@@ -69,6 +79,10 @@ pub(super) struct Materials {
     pub any_eos_viscous: bool,
     /// Viscous stresses left out as negligible, in words (the plan's `skipped`).
     pub skipped: Vec<String>,
+    /// The scene has saturated soil (and so water): soil and water as two phases.
+    pub multiphase: bool,
+    /// Multiphase: the one sound speed of the EOS phases, and the rule it came from.
+    pub common_sound_speed: Option<f64>,
 }
 
 impl Materials {
@@ -84,12 +98,21 @@ impl Materials {
             .height_scale
             .unwrap_or_else(|| moving_height(store, &scene.gravity, scene.dp));
         let c_auto = num.coefsound * (scene.gravity.norm() * height_scale).sqrt();
+        let multiphase = scene.has_saturated_soil();
+        let common_sound_speed = multiphase.then(|| {
+            scene
+                .materials
+                .iter()
+                .map(|m| own_sound_speed::<D>(m, c_auto))
+                .fold(0.0, f64::max)
+        });
         let mut params = Vec::new();
         let mut laws = Vec::new();
         let (mut any_full_stress, mut any_eos_viscous) = (false, false);
         let mut skipped = Vec::new();
         for m in scene.materials.iter() {
-            let (mp, law, skip) = material::<D>(m, num, h, c_auto, file)?;
+            let (mut mp, law, skip) = material::<D>(m, num, h, c_auto, common_sound_speed, file)?;
+            mp.pore = multiphase && m.pore_water.is_some();
             any_full_stress |= mp.full_stress;
             any_eos_viscous |= !mp.full_stress && law.active;
             skipped.extend(skip);
@@ -106,10 +129,12 @@ impl Materials {
             eos: Eos::default(),
             full_stress: false,
             khyd: 0.0,
+            pore: false,
         });
         Ok(Self {
             params,
             laws,
+            names: scene.materials.iter().map(|m| m.name.clone()).collect(),
             wall,
             major,
             c_max,
@@ -117,6 +142,8 @@ impl Materials {
             any_full_stress,
             any_eos_viscous,
             skipped,
+            multiphase,
+            common_sound_speed,
         })
     }
 
@@ -219,14 +246,26 @@ fn moving_height<const D: usize>(
     (hi - lo + dp).max(dp)
 }
 
+/// The sound speed a material takes on its own: the elastic P-wave speed of full-stress laws,
+/// the EOS's own sound speed, or `c_auto` = coefsound·√(gH).
+fn own_sound_speed<const D: usize>(m: &Material, c_auto: f64) -> f64 {
+    if Rheology::<D>::pressure_source(&m.law) == PressureSource::FullStress {
+        Rheology::<D>::p_wave_speed(&m.law, m.density).unwrap_or(c_auto)
+    } else {
+        m.eos.fixed_sound_speed().unwrap_or(c_auto)
+    }
+}
+
 /// One material's EOS and law parameters, and the note for the plan's `skipped` when its
 /// viscous stress is negligible. c0: the elastic wave speed of full-stress laws, the EOS's
-/// own sound speed, or `c_auto` = coefsound·√(gH).
+/// own sound speed, or `c_auto` = coefsound·√(gH); EOS laws take `common` when it is given
+/// (multiphase scenes).
 fn material<const D: usize>(
     m: &Material,
     num: &SphNumerics,
     h: f64,
     c_auto: f64,
+    common: Option<f64>,
     file: &str,
 ) -> Result<(MatParams, LawParams, Option<String>), SceneError> {
     if !(m.density.is_finite() && m.density > 0.0) {
@@ -238,10 +277,9 @@ fn material<const D: usize>(
     }
     let source = Rheology::<D>::pressure_source(&m.law);
     let full_stress = source == PressureSource::FullStress;
-    let c0 = if full_stress {
-        Rheology::<D>::p_wave_speed(&m.law, m.density).unwrap_or(c_auto)
-    } else {
-        m.eos.fixed_sound_speed().unwrap_or(c_auto)
+    let c0 = match common {
+        Some(c) if !full_stress => c,
+        _ => own_sound_speed::<D>(m, c_auto),
     };
     if !(c0.is_finite() && c0 > 0.0) {
         return Err(SceneError::new(
@@ -277,6 +315,7 @@ fn material<const D: usize>(
         eos: m.eos,
         full_stress,
         khyd,
+        pore: false,
     };
     let law = LawParams {
         law: m.law.clone(),

@@ -10,6 +10,7 @@ mod health;
 mod integrate;
 mod interact;
 mod materials;
+mod multiphase;
 mod neighbours;
 mod plan;
 mod pressure;
@@ -29,6 +30,7 @@ use landslide_core::scene::{Scene, SceneError};
 use landslide_core::{MethodReport, ParticleStore, Solver, StepError};
 use landslide_rheology::{PressureSource, Rheology};
 use materials::Materials;
+use multiphase::Multiphase;
 use nalgebra::{SMatrix, SVector};
 use neighbours::Neighbours;
 use plan::{Flags, Plan};
@@ -45,6 +47,8 @@ pub struct Sph<const D: usize> {
     periodic: Option<Periodic>,
     /// Per-material EOS and law parameters (`materials.rs`).
     mats: Materials,
+    /// Soil and water as two phases, in scenes with saturated soil (`multiphase.rs`).
+    multi: Option<Multiphase<D>>,
     /// The optional terms the scene needs, and the plan built from them (`plan.rs`).
     flags: Flags,
     plan: Plan,
@@ -83,12 +87,25 @@ impl<const D: usize> Sph<D> {
             scene, &num, kernel.h, periodic, &mats, &mut store, &mut cols,
         )?;
         let slip = cols.full.contains(&0.0);
-        let flags = Flags::new(mats.any_full_stress, mats.any_eos_viscous, slip, &num);
-        // Full-stress laws start from σ = 0 (the scene seeds no initial stress; an isotropic
-        // geostatic start was tried and made mediterranean-2d fail earlier, step ≈ 400 vs 590).
-        store.allocate_optional(mats.optional_columns());
+        let multi = Multiphase::new(scene, &store, &mats)?;
+        let flags = Flags::new(
+            mats.any_full_stress,
+            mats.any_eos_viscous,
+            slip,
+            multi.is_some(),
+            &num,
+        );
+        // Dry full-stress laws start from σ = 0 (the scene seeds no initial stress; an isotropic
+        // geostatic start was tried and made mediterranean-2d fail earlier, step ≈ 400 vs 590);
+        // saturated ones from the K0 effective stress (`multiphase.rs`).
+        let mut optional = mats.optional_columns();
+        optional.pore_pressure = multi.is_some();
+        store.allocate_optional(optional);
         if num.hydrostatic_init && scene.gravity.norm() > 0.0 {
             mats.hydrostatic_density(&mut store, &scene.gravity, scene.dp);
+            if let Some(m) = &multi {
+                m.initial_state(&mats, &mut store, &scene.gravity, scene.dp);
+            }
         }
         let plan = Plan::new(&num, &flags, scene.boundaries.is_empty(), &mats.skipped);
         let n = store.len();
@@ -102,6 +119,7 @@ impl<const D: usize> Sph<D> {
             gravity: scene.gravity,
             periodic,
             mats,
+            multi,
             flags,
             plan,
             cols,
@@ -131,6 +149,7 @@ impl<const D: usize> Sph<D> {
         }
         let dt0 = self.num.cfl * self.kernel.h / self.mats.c_max;
         self.bin(0.0);
+        self.pore_pressure();
         self.pressure();
         if self.flags.art {
             self.artificial_stress();
@@ -244,9 +263,10 @@ impl<const D: usize> Solver<D> for Sph<D> {
             let t0 = std::time::Instant::now();
             match self.plan.stages[k] {
                 Stage::Bin => self.bin(dt),
+                Stage::PorePressure => self.pore_pressure(),
                 Stage::Pressure => self.pressure(),
                 Stage::ArtificialStress => self.artificial_stress(),
-                Stage::Interact { grad } => self.interact(grad, dt),
+                Stage::Interact { grad } | Stage::InteractMulti { grad } => self.interact(grad, dt),
                 Stage::Predict => self.predict(dt),
                 Stage::Constitutive => self.constitutive(dt),
                 Stage::Correct => self.correct(dt),

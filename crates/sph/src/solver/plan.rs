@@ -18,17 +18,22 @@ pub(super) struct Flags {
     pub slip: bool,
     /// Artificial stress.
     pub art: bool,
+    /// Saturated soil: soil and water as two phases (pore pressure, effective stress, the
+    /// multiphase pair form).
+    pub multi: bool,
 }
 
 impl Flags {
-    /// From the laws the scene uses (`full`, `eos_dev`), its walls (`slip`) and the numerics.
-    pub fn new(full: bool, eos_dev: bool, slip: bool, num: &SphNumerics) -> Self {
+    /// From the laws the scene uses (`full`, `eos_dev`), its walls (`slip`), whether it has
+    /// saturated soil (`multi`) and the numerics.
+    pub fn new(full: bool, eos_dev: bool, slip: bool, multi: bool, num: &SphNumerics) -> Self {
         Self {
             stress: full || eos_dev,
             eos_dev,
             full,
             slip,
             art: full && num.artificial_stress > 0.0,
+            multi,
         }
     }
 }
@@ -38,12 +43,18 @@ impl Flags {
 pub enum Stage {
     /// Cell list, sort particles by cell (store permuted), neighbour lists.
     Bin,
+    /// Pore pressure of saturated soil particles (hydrostatic + the water's excess at the
+    /// interface; multiphase scenes only).
+    PorePressure,
     /// Pressure from the EOS (or −tr σ/3), and the per-particle inputs of the pass.
     Pressure,
     /// Artificial stress of full-stress laws (tensile-instability remedy).
     ArtificialStress,
     /// Interaction pass; `grad` = also the velocity gradient.
     Interact { grad: bool },
+    /// Interaction pass in the multiphase form (`pass::interact_multi`); `grad` = also the
+    /// velocity gradient of the particles whose law needs it.
+    InteractMulti { grad: bool },
     /// Symplectic predictor (half step).
     Predict,
     /// Constitutive update with the velocity gradient of the last pass.
@@ -65,11 +76,18 @@ impl Stage {
     pub(super) fn name(self) -> &'static str {
         match self {
             Stage::Bin => "neighbour lists (skin check; when due: cell list, sort by cell, lists)",
+            Stage::PorePressure => "pore pressure of saturated soil (soil–water terms)",
             Stage::Pressure => "EOS pressure / stress inputs",
             Stage::ArtificialStress => "artificial stress (tensile instability)",
             Stage::Interact { grad: false } => "interactions (continuity, momentum)",
             Stage::Interact { grad: true } => {
                 "interactions (continuity, momentum, velocity gradient)"
+            }
+            Stage::InteractMulti { grad: false } => {
+                "interactions, soil–water form (continuity, momentum)"
+            }
+            Stage::InteractMulti { grad: true } => {
+                "interactions, soil–water form (continuity, momentum, velocity gradient)"
             }
             Stage::Predict => "symplectic predictor",
             Stage::Constitutive => "constitutive update (rheology)",
@@ -110,23 +128,39 @@ impl Plan {
 }
 
 fn build_plan(num: &SphNumerics, f: &Flags, boundaries_empty: bool) -> Vec<Stage> {
-    let mut p = vec![Stage::Bin, Stage::Pressure];
+    // Multiphase scenes: the pore pressure before every pressure stage (the pressures of
+    // saturated soil read it) and the multiphase pass.
+    let pressure = |p: &mut Vec<Stage>| {
+        if f.multi {
+            p.push(Stage::PorePressure);
+        }
+        p.push(Stage::Pressure);
+    };
+    let interact = |grad: bool| {
+        if f.multi {
+            Stage::InteractMulti { grad }
+        } else {
+            Stage::Interact { grad }
+        }
+    };
+    let mut p = vec![Stage::Bin];
+    pressure(&mut p);
     if f.art {
         p.push(Stage::ArtificialStress);
     }
     match num.integrator {
         Integrator::Symplectic => {
-            p.push(Stage::Interact { grad: false });
+            p.push(interact(false));
             p.push(Stage::Predict);
-            p.push(Stage::Pressure);
-            p.push(Stage::Interact { grad: f.stress });
+            pressure(&mut p);
+            p.push(interact(f.stress));
             if f.stress {
                 p.push(Stage::Constitutive);
             }
             p.push(Stage::Correct);
         }
         Integrator::Verlet => {
-            p.push(Stage::Interact { grad: f.stress });
+            p.push(interact(f.stress));
             if f.stress {
                 p.push(Stage::Constitutive);
             }
@@ -154,6 +188,9 @@ fn skipped_terms(f: &Flags, material_skips: &[String]) -> Vec<String> {
     }
     if !f.stress {
         s.push("velocity gradient and constitutive update (no non-negligible stress)".into());
+    }
+    if !f.multi {
+        s.push("soil–water terms (no saturated soil)".into());
     }
     s
 }

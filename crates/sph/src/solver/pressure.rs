@@ -1,11 +1,17 @@
 //! The `Pressure` stage: every particle's pressure (EOS, −tr σ/3 of full-stress laws, Adami
 //! wall pressure) and the per-particle inputs of the interaction pass (`Work`), rebuilt from
 //! the store before each pass.
+//!
+//! Multiphase scenes: a saturated full-stress particle's stress column is the effective stress
+//! σ′, its total stress σ′ − p_w I and its pressure −tr σ′/3 + p_w (the pore pressure of the
+//! `PorePressure` stage); the pass inputs carry pressures and stresses without the 1/ρ² of
+//! the standard form (`pass.rs`, multiphase form), and water particles carry
+//! `pass::WATER_BIT` in their group.
 
 use super::columns::cap;
 use super::Sph;
 use crate::numerics::BoundaryModel;
-use crate::pass::Pd;
+use crate::pass::{Pd, WATER_BIT};
 use landslide_core::Phase;
 use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
@@ -32,6 +38,13 @@ pub(super) struct Work<const D: usize> {
     pub wall_state: Vec<(f64, f64, bool)>,
     /// Artificial stress R/ρ² of full-stress laws (`flags.art` only).
     pub art: Vec<SMatrix<f64, D, D>>,
+    /// Multiphase: total stress of full-stress particles (σ′ − p_w I when saturated), the
+    /// stress the pass and the wall pairs use (multiphase scenes with a full-stress law only).
+    pub total: Vec<nalgebra::Matrix3<f64>>,
+    /// Multiphase: the particle's law needs its velocity gradient (`pass::interact_multi`).
+    pub needs_grad: Vec<bool>,
+    /// Multiphase: water particle (stress smoothing counts water as empty space for σ′).
+    pub is_water: Vec<bool>,
 }
 
 impl<const D: usize> Work<D> {
@@ -52,6 +65,9 @@ impl<const D: usize> Work<D> {
             } else {
                 Vec::new()
             },
+            total: Vec::new(),
+            needs_grad: Vec::new(),
+            is_water: Vec::new(),
         }
     }
 
@@ -65,6 +81,9 @@ impl<const D: usize> Work<D> {
             + cap(&self.vg)
             + cap(&self.is_wall)
             + cap(&self.khyd)
+            + cap(&self.total)
+            + cap(&self.needs_grad)
+            + cap(&self.is_water)
     }
 }
 
@@ -75,6 +94,7 @@ impl<const D: usize> Sph<D> {
             self.wall_pressure_adami();
         }
         let n = self.store.len();
+        let multi = self.flags.multi;
         let w = &mut self.work;
         w.pd.resize(n, Pd::default());
         w.is_wall.resize(n, false);
@@ -82,6 +102,13 @@ impl<const D: usize> Sph<D> {
         let st = &mut self.store;
         let mats = &self.mats;
         let stress = st.stress.as_deref();
+        // Multiphase: the pore pressure of saturated soil, and which particles are water.
+        let pore = if multi {
+            st.pore_pressure.as_deref()
+        } else {
+            None
+        };
+        let mphase = self.multi.as_ref();
         let (phase, material, density, mass) = (&st.phase, &st.material, &st.density, &st.mass);
         let (position, velocity) = (&st.position, &st.velocity);
         let (full, dry) = (&self.cols.full, &w.dry);
@@ -102,30 +129,49 @@ impl<const D: usize> Sph<D> {
                 // With Adami walls `wall_pressure_adami` has just set every pressure.
                 if !adami {
                     *p = mp.pressure(rho, stress.map(|s| &s[i]));
+                    if let Some(pw) = pore {
+                        if mp.full_stress && mp.pore {
+                            *p += pw[i];
+                        }
+                    }
                 }
                 *vol = mass[i] / rho;
+                let water = mphase.is_some_and(|m| m.is_water(phase[i], material[i]));
                 *pd = Pd {
                     x: position[i],
                     v: velocity[i],
                     m: mass[i],
                     rho,
                     vol: *vol,
-                    pr2: *p / (rho * rho),
-                    pw2: if mp.full_stress {
-                        p.max(0.0) / (rho * rho)
-                    } else {
-                        *p / (rho * rho)
+                    pr2: if multi { *p } else { *p / (rho * rho) },
+                    pw2: match (mp.full_stress, multi) {
+                        (true, false) => p.max(0.0) / (rho * rho),
+                        (false, false) => *p / (rho * rho),
+                        (true, true) => p.max(0.0),
+                        (false, true) => *p,
                     },
                     c: mp.c0,
                     full: full[i],
-                    group: if wall { u32::MAX } else { material[i] as u32 },
+                    group: if wall {
+                        u32::MAX
+                    } else if water {
+                        material[i] as u32 | WATER_BIT
+                    } else {
+                        material[i] as u32
+                    },
                     wet: if dry[i] { 0.0 } else { 1.0 },
                 };
                 *isw = wall;
                 *kh = mp.khyd;
             });
-        if self.flags.full {
+        if multi {
+            self.multiphase_inputs();
+        } else if self.flags.full {
             // σ/ρ² of full-stress particles, −p/ρ² I of the others (walls included).
+            let w = &mut self.work;
+            let st = &self.store;
+            let (phase, material, density) = (&st.phase, &st.material, &st.density);
+            let stress = st.stress.as_deref();
             w.sr2.resize(n, SMatrix::zeros());
             let pr = &st.pressure;
             w.sr2
@@ -153,5 +199,56 @@ impl<const D: usize> Sph<D> {
         if self.flags.stress {
             self.ghost_velocities();
         }
+    }
+
+    /// Multiphase inputs of the pass: which particles need their velocity gradient, which are
+    /// water, and with a full-stress law the total stresses (σ′ − p_w I of saturated soil)
+    /// and their D×D blocks without the 1/ρ² (`sr2`), −p I for the others.
+    fn multiphase_inputs(&mut self) {
+        let n = self.store.len();
+        let st = &self.store;
+        let mats = &self.mats;
+        let (phase, material) = (&st.phase, &st.material);
+        let Some(mphase) = self.multi.as_ref() else {
+            return;
+        };
+        let w = &mut self.work;
+        w.needs_grad.clear();
+        w.needs_grad.extend((0..n).map(|i| {
+            phase[i] != Phase::Boundary && {
+                let k = material[i] as usize;
+                mats.params[k].full_stress || mats.laws[k].active
+            }
+        }));
+        w.is_water.clear();
+        w.is_water
+            .extend((0..n).map(|i| mphase.is_water(phase[i], material[i])));
+        if !self.flags.full {
+            return;
+        }
+        let (Some(stress), Some(pore)) = (st.stress.as_deref(), st.pore_pressure.as_deref()) else {
+            return;
+        };
+        w.total.resize(n, nalgebra::Matrix3::zeros());
+        w.sr2.resize(n, SMatrix::zeros());
+        let pr = &st.pressure;
+        (w.total.par_iter_mut(), w.sr2.par_iter_mut())
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(i, (t, s))| {
+                let mp = mats.of(phase, material, i);
+                if mp.full_stress {
+                    *t = if mp.pore {
+                        stress[i] - nalgebra::Matrix3::identity() * pore[i]
+                    } else {
+                        stress[i]
+                    };
+                    *s = t.fixed_view::<D, D>(0, 0).into_owned();
+                } else {
+                    *t = nalgebra::Matrix3::zeros();
+                    *s = SMatrix::<f64, D, D>::identity() * (-pr[i]);
+                }
+            });
     }
 }

@@ -59,6 +59,9 @@ impl<const D: usize> Sph<D> {
         if !caps.is_empty() && self.flags.eos_dev {
             put("viscosity_cap_pa_s", serde_json::json!(caps));
         }
+        if let Some(m) = &self.multi {
+            put("multiphase", m.facts(&self.mats));
+        }
         let names = || self.plan.stages.iter().map(|s| s.name());
         facts.insert(
             "stage_wall_seconds".into(),

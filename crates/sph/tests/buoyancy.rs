@@ -1,0 +1,100 @@
+//! Buoyancy: a submerged saturated soil layer at rest (filling a box from wall to wall under
+//! 0.1 m of water) carries the effective vertical stress of its buoyant weight.
+//!
+//! Reference (effective stress, Terzaghi): σ′_v(z) = (ρ_sat − ρ_w) g (H − z), the pore
+//! pressure hydrostatic p_w = ρ_w g (level − z). For an elastoplastic law σ′_v is the vertical
+//! component of the integrated (effective) stress column; for an EOS law the effective
+//! pressure p − p_w (the stress is isotropic at rest).
+//! Tolerance, fixed before running (the issue's): after 0.5 s, every row's mean σ′_v within
+//! 3 % of ρ′ g H (the reference at the base) of its reference; the pore pressure column
+//! within 1 % of ρ_w g × level of hydrostatic (it is hydrostatic by construction; the water's
+//! own excess pressure, acoustic noise included, reaches the top rows only).
+//! Laws and densities: Mohr–Coulomb at ρ_sat = 1768 and 2368 kg/m³ (paper 002's two
+//! readings), Coulomb yield at 1950 kg/m³ (paper 000's sand).
+
+mod common;
+use common::*;
+use landslide_core::{Phase, Solver};
+
+const DP: f64 = 0.01;
+const H: f64 = 0.2;
+const LEVEL: f64 = 0.3;
+const G: f64 = 9.81;
+
+fn scene_json(rho_sat: f64, law: &str) -> String {
+    format!(
+        r#"{{
+      "name": "buoyancy", "dimension": 2, "gravity": [0.0, -{G}], "dp": {DP},
+      "domain": {{"min": [-0.05, -0.05], "max": [0.35, 0.45]}},
+      "materials": {{
+        "water": {{"density": 1000.0, "rheology": {{"law": "newtonian", "viscosity": 0.001}}}},
+        "sand": {{"density": {rho_sat}, "pore_water": {{"porosity": 0.4, "hydraulic_conductivity": 1e-4}},
+                  "rheology": {law}}}
+      }},
+      "bodies": [{{"shape": {{"box": {{"min": [0.0, 0.0], "max": [0.3, {H}]}}}}, "material": "sand", "phase": "soil"}}],
+      "water": {{"material": "water", "level": {LEVEL}, "region": {{"min": [0.0, 0.0], "max": [0.3, 0.4]}}}},
+      "boundaries": [{{"geometry": {{"container": {{"min": [0.0, 0.0], "max": [0.3, 0.4], "open_top": true}}}},
+                       "contact": {{"friction": {{"coefficient": 0.4}}}}}}],
+      "end_time": 0.5
+    }}"#
+    )
+}
+
+const MOHR_COULOMB: &str = r#"{"law": "mohr_coulomb", "young_modulus": 2e6, "poisson_ratio": 0.3, "cohesion": 0.0, "friction_angle": 33.0}"#;
+const COULOMB_YIELD: &str = r#"{"law": "coulomb_yield", "cohesion": 0.0, "friction_angle": 30.0, "regularisation": 100.0, "max_viscosity": 500.0}"#;
+
+fn check(rho_sat: f64, law: &str) {
+    let scene = scene::<2>(&scene_json(rho_sat, law));
+    let mut s = solver(&scene);
+    let mut t = 0.0;
+    advance(&mut s, &mut t, 0.5);
+    let st = s.store();
+    let pore = st.pore_pressure.as_ref().expect("pore pressure column");
+    let buoyant = (rho_sat - 1000.0) * G;
+    let mut rows = std::collections::BTreeMap::<i64, (f64, f64, usize)>::new();
+    let mut pore_err: f64 = 0.0;
+    for i in 0..st.len() {
+        if st.phase[i] != Phase::Soil {
+            continue;
+        }
+        let z = st.position[i][1];
+        let sv = match st.stress.as_ref() {
+            Some(sig) => -sig[i][(1, 1)],
+            None => st.pressure[i] - pore[i],
+        };
+        let row = (z / DP).floor() as i64;
+        let e = rows.entry(row).or_insert((0.0, 0.0, 0));
+        e.0 += sv;
+        e.1 += z;
+        e.2 += 1;
+        pore_err = pore_err.max((pore[i] - 1000.0 * G * (LEVEL - z)).abs());
+    }
+    let tol = 0.03 * buoyant * H;
+    let mut worst: f64 = 0.0;
+    for (sv, z, n) in rows.values() {
+        let (sv, z) = (sv / *n as f64, z / *n as f64);
+        worst = worst.max((sv - buoyant * (H - z)).abs());
+    }
+    println!(
+        "ρ_sat {rho_sat}, {}: worst row |σ′_v − ρ′g(H − z)| = {:.2} % of ρ′gH, pore error {pore_err:.2e} Pa",
+        &law[8..22],
+        100.0 * worst / (buoyant * H)
+    );
+    assert!(worst < tol, "σ′_v off by {worst} Pa (tol {tol})");
+    assert!(
+        pore_err < 0.01 * 1000.0 * G * LEVEL,
+        "pore pressure {pore_err}"
+    );
+}
+
+#[test]
+fn submerged_mohr_coulomb_layer_carries_its_buoyant_weight() {
+    for rho in [1768.0, 2368.0] {
+        check(rho, MOHR_COULOMB);
+    }
+}
+
+#[test]
+fn submerged_coulomb_yield_layer_carries_its_buoyant_weight() {
+    check(1950.0, COULOMB_YIELD);
+}

@@ -1,0 +1,100 @@
+//! Two fluids at rest: a heavy layer under a light one, density ratio 1.3 … 2.7 (the range of
+//! a sand slide's interface in water), through the multiphase form (the heavy layer is a
+//! saturated "soil" with a Newtonian law, so the scene runs the soil–water terms).
+//!
+//! Reference (hydrostatics of a layered fluid): p(z) = ρ_l g h_l + ρ_h g (h_h − z) in the heavy
+//! layer, velocity 0, the interface where it started.
+//! Tolerances, fixed before running (the issue's): after 1 s the bottom-row pressure within
+//! 1 % of Σ ρ g h at its height, the interface (mean height of the heavy layer's top row)
+//! moved less than 0.25 dp, RMS speed of all moving particles below 1 % of √(g dp).
+
+mod common;
+use common::*;
+use landslide_core::{Phase, Solver};
+
+const DP: f64 = 0.02;
+const H_HEAVY: f64 = 0.24;
+const H_LIGHT: f64 = 0.24;
+const G: f64 = 9.81;
+
+fn scene_json(ratio: f64) -> String {
+    let rho_h = 1000.0 * ratio;
+    let level = H_HEAVY + H_LIGHT;
+    format!(
+        r#"{{
+      "name": "two-fluids", "dimension": 2, "gravity": [0.0, -{G}], "dp": {DP},
+      "domain": {{"min": [-0.1, -0.1], "max": [0.6, 0.7]}},
+      "materials": {{
+        "water": {{"density": 1000.0, "rheology": {{"law": "newtonian", "viscosity": 0.001}}}},
+        "heavy": {{"density": {rho_h}, "pore_water": {{"porosity": 0.4, "hydraulic_conductivity": 1e-4}},
+                   "rheology": {{"law": "newtonian", "viscosity": 0.001}}}}
+      }},
+      "bodies": [{{"shape": {{"box": {{"min": [0.0, 0.0], "max": [0.5, {H_HEAVY}]}}}}, "material": "heavy", "phase": "soil"}}],
+      "water": {{"material": "water", "level": {level}, "region": {{"min": [0.0, 0.0], "max": [0.5, 0.6]}}}},
+      "boundaries": [{{"geometry": {{"container": {{"min": [0.0, 0.0], "max": [0.5, 0.6], "open_top": true}}}}}}],
+      "end_time": 1.0
+    }}"#
+    )
+}
+
+fn check(ratio: f64) {
+    let scene = scene::<2>(&scene_json(ratio));
+    let mut s = solver(&scene);
+    assert!(
+        s.stages()
+            .iter()
+            .any(|st| format!("{st:?}").contains("Multi")),
+        "the scene must run the multiphase pass"
+    );
+    let st0 = s.store();
+    let top_row: Vec<u32> = (0..st0.len())
+        .filter(|&i| st0.phase[i] == Phase::Soil && st0.position[i][1] > H_HEAVY - DP)
+        .map(|i| st0.id[i])
+        .collect();
+    let interface_height = |s: &landslide_sph::Sph<2>| {
+        let st = s.store();
+        let ys: Vec<f64> = (0..st.len())
+            .filter(|&i| top_row.contains(&st.id[i]))
+            .map(|i| st.position[i][1])
+            .collect();
+        ys.iter().sum::<f64>() / ys.len() as f64
+    };
+    let y0 = interface_height(&s);
+    let mut t = 0.0;
+    advance(&mut s, &mut t, 1.0);
+    let st = s.store();
+    let idx = moving(&s);
+    let rho_h = 1000.0 * ratio;
+    let bottom: Vec<usize> = idx
+        .iter()
+        .copied()
+        .filter(|&i| st.position[i][1] < DP)
+        .collect();
+    let p_bottom = bottom.iter().map(|&i| st.pressure[i]).sum::<f64>() / bottom.len() as f64;
+    let z_row = bottom.iter().map(|&i| st.position[i][1]).sum::<f64>() / bottom.len() as f64;
+    let p_ref = 1000.0 * G * H_LIGHT + rho_h * G * (H_HEAVY - z_row);
+    let rms = (idx
+        .iter()
+        .map(|&i| st.velocity[i].norm_squared())
+        .sum::<f64>()
+        / idx.len() as f64)
+        .sqrt();
+    let dy = interface_height(&s) - y0;
+    let v_tol = 0.01 * (G * DP).sqrt();
+    println!(
+        "ratio {ratio}: bottom p {p_bottom:.1} vs {p_ref:.1} ({:+.3} %), interface moved {:+.3} dp, \
+         rms speed {rms:.2e} (tol {v_tol:.2e})",
+        100.0 * (p_bottom / p_ref - 1.0),
+        dy / DP
+    );
+    assert!((p_bottom - p_ref).abs() < 0.01 * p_ref, "bottom pressure");
+    assert!(dy.abs() < 0.25 * DP, "interface moved {dy}");
+    assert!(rms < v_tol, "rms speed {rms}");
+}
+
+#[test]
+fn heavy_layer_under_light_rests_over_density_ratios_1_3_to_2_7() {
+    for ratio in [1.3, 2.0, 2.7] {
+        check(ratio);
+    }
+}
