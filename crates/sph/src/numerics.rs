@@ -190,6 +190,21 @@ impl SphNumerics {
             .unwrap_or(Self::WATER_ARTIFICIAL_VISCOSITY)
     }
 
+    /// The checks a scene with saturated soil adds: dynamic boundaries are refused, since
+    /// their wall particles evolve one density with one reference density (the majority
+    /// material's), which reads a wall under sand (ρ_sat ≈ 2 ρ_w) as compressed water; the
+    /// Adami walls extrapolate the pressure of each wall particle's nearest material instead.
+    pub fn check_multiphase(&self, file: &str) -> Result<(), SceneError> {
+        if self.boundary == BoundaryModel::Dynamic {
+            return Err(SceneError::new(
+                file,
+                "numerics.sph.boundary",
+                "dynamic boundaries cannot carry soil and water of different densities: use \"adami\" (the default) in a scene with saturated soil",
+            ));
+        }
+        Ok(())
+    }
+
     /// Parse `numerics.sph` (`Null` = defaults) and check ranges.
     pub fn from_value(value: &serde_json::Value, file: &str) -> Result<Self, SceneError> {
         let base = "numerics.sph";

@@ -113,6 +113,9 @@ pub struct PassInput<'a, const D: usize> {
     /// Multiphase form only: the particle's law needs its velocity gradient (an active EOS
     /// law or a full-stress law; empty otherwise).
     pub needs_grad: &'a [bool],
+    /// Multiphase form only: artificial viscosity α of the particle's material (empty
+    /// otherwise).
+    pub alpha: &'a [f64],
 }
 
 /// Constants of the pass.
@@ -352,7 +355,28 @@ fn moving_particle<
         let inv_r2e = 1.0 / (r2 + prm.eta2);
         let muij = h * dv.dot(&dx) * inv_r2e;
         visc = visc.max(muij.abs());
-        let pi_ij = -prm.alpha * (pi.c + pj.c) * muij.min(0.0) / (pi.rho + pj.rho);
+        let alpha = if MULTI {
+            // Each material its own α; between two, the harmonic mean; a wall takes the
+            // particle's.
+            let (ai, aj) = (
+                inp.alpha[i],
+                if pj.wall() {
+                    inp.alpha[i]
+                } else {
+                    inp.alpha[j]
+                },
+            );
+            if ai == aj {
+                ai
+            } else if ai + aj > 0.0 {
+                2.0 * ai * aj / (ai + aj)
+            } else {
+                0.0
+            }
+        } else {
+            prm.alpha
+        };
+        let pi_ij = -alpha * (pi.c + pj.c) * muij.min(0.0) / (pi.rho + pj.rho);
         let full = pj.full;
         // A dry wall (p_j = 0) acts like the missing material beyond a free surface: the
         // particle's own stress term is dropped too (wet = 0).
@@ -367,10 +391,10 @@ fn moving_particle<
         if MULTI {
             // (σ_i + σ_j) V_j ∇W (pr2, sr2, wc hold stresses without 1/ρ²); the artificial
             // viscosity keeps its m_j form. Same pair choices as the standard form below.
+            if STRESS && pj.group == pi.group {
+                support += pj.vol * prm.kernel.w_of::<S>(r);
+            }
             let stress_term = if STRESS {
-                if pj.group == pi.group {
-                    support += pj.vol * prm.kernel.w_of::<S>(r);
-                }
                 if pj.wall() && fsi {
                     wall_pair
                 } else if pj.wall() {
@@ -381,7 +405,12 @@ fn moving_particle<
             } else {
                 gw * (-(pi.pr2 * wet + pj.pr2))
             };
-            acc_v += stress_term * (pj.vol * full);
+            // EOS particles take a slip or friction wall's pressure force whole: its component
+            // along the wall is the hydrostatic support of the kernel sum, not a shear (the
+            // standard form's projection on the normal let a column at rest sink along free-slip
+            // walls, 0.2 m/s RMS after 1 s). The artificial viscosity stays off with them.
+            let w_p = if fsi { full } else { 1.0 };
+            acc_v += stress_term * (pj.vol * w_p);
             acc -= gw * (pi_ij * pj.m * full);
         } else {
             let force = if STRESS {
@@ -462,7 +491,9 @@ fn moving_particle<
             acc += (ari + inp.art[j]) * gw * (pj.m * fw * full);
         }
         if SLIP {
-            // Slip and friction walls: normal pressure force only (projected after the sum).
+            // Slip and friction walls: normal pressure force only (projected after the sum);
+            // multiphase EOS particles: the sum only gives the normal traction for friction,
+            // their wall pressure force is already whole in `acc_v`.
             let slip = 1.0 - full;
             // (Multiphase: V_j instead of m_j; the sum is divided by ρ_i below.)
             let w_j = if MULTI { pj.vol } else { pj.m };
@@ -493,7 +524,9 @@ fn moving_particle<
         if nn > 0.0 {
             let n = nsum / nn;
             let fnorm = acc_slip.dot(&n);
-            a += n * fnorm;
+            if !MULTI || fsi {
+                a += n * fnorm;
+            }
             let mu = musum / wslip;
             if mu > 0.0 {
                 // Coulomb: tangential traction ≤ μ × compressive normal traction, and never

@@ -133,6 +133,13 @@ impl<const D: usize> Walls<D> {
 impl<const D: usize> Sph<D> {
     /// Adami et al. (2012) eq. 27 for walls at rest: pressure extrapolated from the moving
     /// neighbours with the hydrostatic correction, density from the walls' inverse EOS.
+    ///
+    /// Multiphase scenes: from the neighbours of the wall particle's nearest material only.
+    /// The hydrostatic correction ρ_f g·(x_w − x_f) assumes the neighbour's density all the
+    /// way to the wall particle; across a layer interface it is off by (ρ_h − ρ_l) g times
+    /// the part of the path in the other layer (up to 670 Pa for sand under water within one
+    /// support), which drove a circulation at the side walls of a layered tank at rest
+    /// (RMS speed 1e-2 m/s after 1 s at ratio 2.7 with h = 1.2·√2 dp).
     pub(super) fn wall_pressure_adami(&mut self) {
         let st = &mut self.store;
         let (mats, kernel, g) = (&self.mats, self.kernel, self.gravity);
@@ -165,6 +172,7 @@ impl<const D: usize> Sph<D> {
             });
         let nl = &self.lists.list;
         let (pres, dens) = (&st.pressure, &st.density);
+        let multi = self.flags.multi;
         let mut walls = std::mem::take(&mut self.work.wall_state);
         (0..st.len())
             .into_par_iter()
@@ -173,10 +181,12 @@ impl<const D: usize> Sph<D> {
                 if phase[i] != Phase::Boundary {
                     return (pres[i], dens[i], false);
                 }
+                let only =
+                    multi.then(|| nearest_material(i, nl, phase, material, position, &periodic));
                 let (mut sw, mut sp, mut sg) = (0.0, 0.0, 0.0);
                 for &j in nl.of(i) {
                     let j = j as usize;
-                    if phase[j] == Phase::Boundary {
+                    if phase[j] == Phase::Boundary || only.is_some_and(|m| material[j] != m) {
                         continue;
                     }
                     let r = delta(&periodic, &position[i], &position[j]);
@@ -242,6 +252,8 @@ impl<const D: usize> Sph<D> {
     /// ghost velocity v_w = 2 v_wall − ṽ_w, ṽ_w = Σ_f v_f W_wf / Σ_f W_wf (Adami, Hu & Adams
     /// 2012, eqs. 22–23; walls at rest), which puts the no-slip condition on the wall face
     /// instead of on the wall particles; dynamic-boundary walls keep their zero velocity.
+    /// Multiphase scenes: from the nearest material's neighbours only (a no-slip wall under a
+    /// sliding sand takes the sand's velocity, not the water's above it).
     pub(super) fn ghost_velocities(&mut self) {
         let st = &self.store;
         let n = st.len();
@@ -249,6 +261,8 @@ impl<const D: usize> Sph<D> {
         let full = &self.cols.full;
         let (kernel, nl, periodic) = (self.kernel, &self.lists.list, self.periodic);
         let adami = self.num.boundary == BoundaryModel::Adami;
+        let multi = self.flags.multi;
+        let material = &st.material;
         self.work.vg.resize(n, SVector::zeros());
         self.work
             .vg
@@ -264,10 +278,12 @@ impl<const D: usize> Sph<D> {
                 if !adami || full[i] == 0.0 {
                     return;
                 }
+                let only =
+                    multi.then(|| nearest_material(i, nl, phase, material, position, &periodic));
                 let (mut sw, mut sv) = (0.0, SVector::<f64, D>::zeros());
                 for &j in nl.of(i) {
                     let j = j as usize;
-                    if phase[j] == Phase::Boundary {
+                    if phase[j] == Phase::Boundary || only.is_some_and(|m| material[j] != m) {
                         continue;
                     }
                     let w = kernel.w(delta(&periodic, &position[i], &position[j]).norm());
@@ -353,4 +369,28 @@ impl<const D: usize> Sph<D> {
             .sum();
         self.walls.contacts += hits;
     }
+}
+
+/// Material of wall particle `i`'s nearest moving neighbour (the first in list order among
+/// equals; `u16::MAX` when it has none).
+fn nearest_material<const D: usize>(
+    i: usize,
+    nl: &landslide_core::neighbour::NeighbourList,
+    phase: &[Phase],
+    material: &[u16],
+    position: &[SVector<f64, D>],
+    periodic: &Option<Periodic>,
+) -> u16 {
+    let mut best = (f64::INFINITY, u16::MAX);
+    for &j in nl.of(i) {
+        let j = j as usize;
+        if phase[j] == Phase::Boundary {
+            continue;
+        }
+        let d2 = delta(periodic, &position[i], &position[j]).norm_squared();
+        if d2 < best.0 {
+            best = (d2, material[j]);
+        }
+    }
+    best.1
 }

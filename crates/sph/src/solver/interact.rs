@@ -26,6 +26,7 @@ impl<const D: usize> Sph<D> {
             fs: &self.work.fs,
             wc: &self.work.wc,
             needs_grad: &self.work.needs_grad,
+            alpha: &self.work.alpha,
         };
         let h = self.kernel.h;
         let f = self.flags;

@@ -83,6 +83,9 @@ pub(super) struct Materials {
     pub multiphase: bool,
     /// Multiphase: the one sound speed of the EOS phases, and the rule it came from.
     pub common_sound_speed: Option<f64>,
+    /// Multiphase: artificial viscosity α of each material (empty otherwise; the pass then
+    /// uses the scene's one α).
+    pub alpha: Vec<f64>,
 }
 
 impl Materials {
@@ -144,7 +147,29 @@ impl Materials {
             skipped,
             multiphase,
             common_sound_speed,
+            alpha: Vec::new(),
         })
+    }
+
+    /// Multiphase scenes: each material's artificial viscosity. The scene's
+    /// `artificial_viscosity` for all when it sets one; else each phase its own default, 0.1
+    /// for elastoplastic soil (Bui et al. 2008) and 0.01 for water and EOS soils
+    /// (DualSPHysics). With one α = 0.1 for the whole scene (the single-phase soil default)
+    /// the water had ν_art = α h c0/8 ≈ 6.5e-3 m²/s at dp = 0.01, 6500 times its viscosity: a
+    /// sand face at 50° under water crept at 2 mm/s instead of sliding. Between two materials
+    /// the pass takes the harmonic mean of their α, as of their viscosities.
+    pub fn set_phase_artificial_viscosity(&mut self, num: &SphNumerics, alpha_set: bool) {
+        if !self.multiphase {
+            return;
+        }
+        self.alpha = self.params[..self.laws.len()]
+            .iter()
+            .map(|mp| match (alpha_set, mp.full_stress) {
+                (true, _) => num.alpha(),
+                (false, true) => SphNumerics::SOIL_ARTIFICIAL_VISCOSITY,
+                (false, false) => SphNumerics::WATER_ARTIFICIAL_VISCOSITY,
+            })
+            .collect();
     }
 
     /// Parameters of particle `i`'s material (the walls' entry for a wall particle).

@@ -77,10 +77,11 @@ impl<const D: usize> Sph<D> {
     /// first dt).
     pub fn new(scene: &Scene<D>, mut store: ParticleStore<D>) -> Result<Self, SceneError> {
         let file = scene.file_label.as_str();
-        let num = numerics(scene)?;
+        let (num, alpha_set) = numerics(scene)?;
         require_material_and_particles(scene, &store)?;
         let kernel = Kernel::new(num.kernel, num.coefh * (D as f64).sqrt() * scene.dp, D);
-        let mats = Materials::new(scene, &store, &num, kernel.h)?;
+        let mut mats = Materials::new(scene, &store, &num, kernel.h)?;
+        mats.set_phase_artificial_viscosity(&num, alpha_set);
         let periodic = periodic_direction::<D>(&num, &kernel, file)?;
         let mut cols = Columns::moving(store.len());
         let walls = Walls::add(
@@ -88,6 +89,9 @@ impl<const D: usize> Sph<D> {
         )?;
         let slip = cols.full.contains(&0.0);
         let multi = Multiphase::new(scene, &store, &mats)?;
+        if multi.is_some() {
+            num.check_multiphase(file)?;
+        }
         let flags = Flags::new(
             mats.any_full_stress,
             mats.any_eos_viscous,
@@ -208,15 +212,18 @@ impl<const D: usize> Sph<D> {
 
 /// `numerics.sph` with the defaults that depend on the scene (soil scenes: see
 /// `SphNumerics::resolve_defaults`).
-fn numerics<const D: usize>(scene: &Scene<D>) -> Result<SphNumerics, SceneError> {
+/// Also returns whether the scene set the artificial viscosity itself (multiphase scenes then
+/// use it for every phase; otherwise each phase takes its own default).
+fn numerics<const D: usize>(scene: &Scene<D>) -> Result<(SphNumerics, bool), SceneError> {
     let mut num = SphNumerics::from_value(&scene.numerics.sph, scene.file_label.as_str())?;
+    let alpha_set = num.artificial_viscosity.is_some();
     num.resolve_defaults(
         scene
             .materials
             .iter()
             .any(|m| Rheology::<D>::pressure_source(&m.law) == PressureSource::FullStress),
     );
-    Ok(num)
+    Ok((num, alpha_set))
 }
 
 fn require_material_and_particles<const D: usize>(

@@ -170,6 +170,7 @@ impl<const D: usize> Multiphase<D> {
                     "role": role,
                     "reference_density_kg_m3": mp.rho0,
                     "sound_speed_m_s": mp.c0,
+                    "artificial_viscosity": mats.alpha.get(k),
                     "eos_stiffness_b_pa": if mp.full_stress { serde_json::Value::Null }
                         else { serde_json::json!(mp.c0 * mp.c0 * mp.rho0 / 7.0) },
                     "law": if mp.full_stress { "full stress (elastoplastic)" } else { "EOS (Tait)" },
@@ -180,6 +181,7 @@ impl<const D: usize> Multiphase<D> {
             "pressure_form": "(sigma_i + sigma_j)/(rho_i rho_j) (Fourtakas & Rogers 2016; DualSPHysics)",
             "interface_viscosity": "harmonic mean 2 eta_i eta_j/(eta_i + eta_j) between materials (Hu & Adams 2006)",
             "density_diffusion": "same material only",
+            "artificial_viscosity_rule": "each material its own alpha (the scene's if it sets one, else 0.1 for elastoplastic soil and 0.01 for water and EOS soils); harmonic mean between two materials",
             "sound_speed_rule": "one sound speed for every EOS phase: the largest of the phases' own (coefsound sqrt(g H), fixed EOS speeds, elastic P-wave speeds)",
             "common_sound_speed_m_s": mats.common_sound_speed,
             "pore_pressure": "hydrostatic below the still-water surface + the surrounding water's excess pressure within one kernel support of free water",

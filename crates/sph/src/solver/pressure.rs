@@ -45,6 +45,8 @@ pub(super) struct Work<const D: usize> {
     pub needs_grad: Vec<bool>,
     /// Multiphase: water particle (stress smoothing counts water as empty space for σ′).
     pub is_water: Vec<bool>,
+    /// Multiphase: artificial viscosity of the particle's material (walls: unused).
+    pub alpha: Vec<f64>,
 }
 
 impl<const D: usize> Work<D> {
@@ -68,6 +70,7 @@ impl<const D: usize> Work<D> {
             total: Vec::new(),
             needs_grad: Vec::new(),
             is_water: Vec::new(),
+            alpha: Vec::new(),
         }
     }
 
@@ -84,6 +87,7 @@ impl<const D: usize> Work<D> {
             + cap(&self.total)
             + cap(&self.needs_grad)
             + cap(&self.is_water)
+            + cap(&self.alpha)
     }
 }
 
@@ -223,6 +227,15 @@ impl<const D: usize> Sph<D> {
         w.is_water.clear();
         w.is_water
             .extend((0..n).map(|i| mphase.is_water(phase[i], material[i])));
+        w.alpha.clear();
+        w.alpha.extend((0..n).map(|i| {
+            if phase[i] == Phase::Boundary {
+                0.0
+            } else {
+                mats.alpha[material[i] as usize]
+            }
+        }));
+
         if !self.flags.full {
             return;
         }
