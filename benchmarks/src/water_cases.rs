@@ -59,6 +59,10 @@ pub mod rzadkiewicz {
                 "contact": "no_slip" }],
             "end_time": 1.0,
             "output": { "interval": 0.05 },
+            // SPH: Verlet (one force pass a step) instead of the symplectic default: at dp 0.02
+            // the trough at 0.4 s / 0.8 s and the crest at 0.8 s agree to 0.4 % / 0.4 % / 0.1 %
+            // with the symplectic run (crates/sph/README.md, "Water") at 1.7 times the speed.
+            "numerics": { "sph": { "integrator": "verlet" } },
             // The wave keeps moving after the slide stops: run to the end time.
             "rest": { "enabled": false },
             "probes": {

@@ -10,13 +10,16 @@
 //! | `walls.rs` | wall particles sampled from the scene's terrain and walls |
 //! | `pass.rs` | the interaction pass: every pair term (continuity, δ-SPH, pressure or stress, artificial viscosity and stress, viscous operator, wall slip and friction, velocity gradient) |
 //! | `stress.rs` | the law loops: EOS-law viscosities, full-stress updates, artificial stress, stress smoothing, wall-pair stresses |
+//! | `pore.rs` | pore pressure of saturated soil: hydrostatic below the still water + the surrounding water's excess |
+//! | `geostatic.rs` | the at-rest start of scenes with saturated soil: column overburden, K0 effective stress |
 //!
 //! `solver/` is `Sph<D>`; each stage of a step is a method in the file of its part:
 //!
 //! | file | owns |
 //! | --- | --- |
 //! | `solver/mod.rs` | the solver's state, `Sph::new` (assembly from the scene), `step` (the plan loop), accessors |
-//! | `solver/materials.rs` | per-material EOS, sound speed and law parameters (viscosity cap, negligible viscous stress), the walls' material, the hydrostatic start |
+//! | `solver/materials.rs` | per-material EOS, sound speed and law parameters (viscosity cap, negligible viscous stress), the walls' material, the hydrostatic start, the per-phase artificial viscosity |
+//! | `solver/multiphase.rs` | soil and water as two phases: saturated and water materials, the `PorePressure` stage, the layered at-rest start, the report's `multiphase` entry |
 //! | `solver/boundaries.rs` | periodic direction, wall particles and their contact columns, Adami wall pressure, ghost velocities, wall-pair stress, dynamic walls' density floor, kinematic wall contact |
 //! | `solver/columns.rs` | the solver's per-particle columns permuted with the store (one `permute`) |
 //! | `solver/plan.rs` | `Flags` (the optional terms a scene needs), `Stage` and its names, the plan, the skipped terms, stage timing (`landslide_core::stages::StageClock`) |
@@ -58,6 +61,58 @@
 //!   smoothing of the mean stress every `stress_smoothing_interval` steps and of the whole
 //!   tensor every `deviatoric_smoothing_interval`-th time, with empty space counted as
 //!   stress-free (traction-free surface; `stress::smooth_stress`).
+//!
+//! # Water: soil and water as two phases (scenes with saturated soil)
+//! A material with `pore_water` is a saturated soil whose particles carry the mixture
+//! (ρ_sat, total stress); water particles are a Newtonian phase. Both live in the one
+//! neighbour loop. Built only when the scene has saturated soil (`Flags::multi`): the plan
+//! gains a `PorePressure` stage before each `Pressure` stage and runs the pass in its
+//! multiphase form; dry and water-only scenes run exactly the single-phase code above (the
+//! report's `skipped` says "soil–water terms (no saturated soil)").
+//!
+//! * **EOS per phase, one sound speed.** Each EOS phase k has its own Tait EOS
+//!   `p = c0² ρ0k/γ [(ρ/ρ0k)^γ − 1]`; c0 is one value for all of them, the largest of the
+//!   phases' own choices (coefsound·√(gH), fixed EOS speeds, elastic P-wave speeds), since the
+//!   time step is bounded by the largest anyway (`summary.json`: `method_report.facts.
+//!   multiphase.common_sound_speed_m_s`, with each phase's ρ0, c0 and B).
+//! * **Pressure and stress across a density jump** (Fourtakas & Rogers 2016, the DualSPHysics
+//!   form): `dv_i/dt = (1/ρ_i) Σ_j V_j (σ_i + σ_j)·∇W − Σ_j m_j Π_ij ∇W + a_visc + g`, σ = −p I
+//!   for EOS particles, the total stress σ′ − p_w I for saturated elastoplastic soil. A uniform
+//!   stress gives no force over a full support whatever the neighbours' densities
+//!   (`Σ_j V_j ∇W ≈ 0`), which the standard `p_i/ρ_i² + p_j/ρ_j²` form does not (its
+//!   `Σ_j m_j/ρ_j² ∇W` jumps with the density). Chosen over Hu & Adams' (2006) density-weighted
+//!   inter-particle pressure because it is what DualSPHysics users run, needs no density
+//!   summation and is momentum-conserving; at ratios 1.3–2.7 both are stable (Hu & Adams
+//!   target 1000). Test: `two_fluids.rs`.
+//! * **Interface viscosity**: the Morris operator with the pair viscosity
+//!   `2 η_i η_j/(η_i + η_j)` between two materials (harmonic mean, Hu & Adams 2006), the
+//!   arithmetic one within a material; each material its own artificial viscosity α (the
+//!   scene's if it sets one, else 0.1 for elastoplastic soil and 0.01 for water and EOS soils),
+//!   the harmonic mean across. A particle whose apparent viscosity is 0 (water whose 0.001 Pa·s
+//!   is negligible) feels no viscous force and skips the term.
+//! * **Density diffusion** within one material only (δ-SPH between particles of one phase).
+//! * **Velocity gradient** of a particle from its own phase and the walls (the soil–water
+//!   velocity jump is the interface's slip), computed only for particles whose law needs it.
+//! * **Walls**: a wall particle's Adami pressure and no-slip ghost velocity come from its
+//!   nearest material's neighbours (the hydrostatic correction ρ_f g·r across a layer
+//!   interface is off by (ρ_h − ρ_l) g × the path in the other layer); EOS particles take a
+//!   slip or friction wall's pressure force whole (its component along the wall is the
+//!   kernel sum's hydrostatic support, not a shear), Coulomb friction as before.
+//! * **Pore pressure** (`pore.rs`): `p_w,i = ρ_w |g| (z_w − z_i)₊ + e_i`, hydrostatic below the
+//!   still-water surface plus the surrounding water's excess pressure
+//!   `e_i = Σ_water V_j W_ij (p_j − p_h,j) / Σ_moving V_j W_ij` (drained soil, no seepage;
+//!   why, in `pore.rs`). Stored in the `pore_pressure` column.
+//! * **Effective stress**: pressure-dependent EOS laws (`coulomb_yield`: τy = c + p′ tanφ)
+//!   receive `p′ = p − p_w` from the total EOS pressure; elastoplastic laws (Mohr–Coulomb,
+//!   Drucker–Prager) integrate the effective stress σ′ in the stress column and the momentum
+//!   equation sees σ′ − p_w I; the stress smoothing counts water as empty space for σ′ (the
+//!   skeleton's surface is traction-free under water). Dry soils keep total stress exactly.
+//! * **Initial state** (`geostatic.rs`): every moving EOS particle starts at the density of its
+//!   own EOS at the overburden of its lattice column (water above the soil surface + ρ_sat g ×
+//!   depth), saturated elastoplastic soil at the K0 effective stress
+//!   `σ′_v = −(p_v − p_h)`, `σ′_h = K0 σ′_v`, K0 the law's own uniaxial-strain ratio (ν/(1 − ν)).
+//!   Tests: `buoyancy.rs` (σ′_v = ρ′ g (H − z)), `submerged_slope.rs` (the limit tanθ = tanφ
+//!   under water, and the wrong hold of a total-stress soil).
 //!
 //! # Boundaries
 //! Fixed wall particles sampled from terrain and walls (⌈2h/dp⌉ layers: the full support),

@@ -172,7 +172,8 @@ impl<const D: usize> Sph<D> {
             });
         let nl = &self.lists.list;
         let (pres, dens) = (&st.pressure, &st.density);
-        let multi = self.flags.multi;
+        // Multiphase: each wall particle's nearest material (`Masks::wall_material`).
+        let nearest = self.multi.as_ref().map(|m| &m.masks.wall_material[..]);
         let mut walls = std::mem::take(&mut self.work.wall_state);
         (0..st.len())
             .into_par_iter()
@@ -181,8 +182,7 @@ impl<const D: usize> Sph<D> {
                 if phase[i] != Phase::Boundary {
                     return (pres[i], dens[i], false);
                 }
-                let only =
-                    multi.then(|| nearest_material(i, nl, phase, material, position, &periodic));
+                let only = nearest.map(|m| m[i]);
                 let (mut sw, mut sp, mut sg) = (0.0, 0.0, 0.0);
                 for &j in nl.of(i) {
                     let j = j as usize;
@@ -261,8 +261,8 @@ impl<const D: usize> Sph<D> {
         let full = &self.cols.full;
         let (kernel, nl, periodic) = (self.kernel, &self.lists.list, self.periodic);
         let adami = self.num.boundary == BoundaryModel::Adami;
-        let multi = self.flags.multi;
         let material = &st.material;
+        let nearest = self.multi.as_ref().map(|m| &m.masks.wall_material[..]);
         self.work.vg.resize(n, SVector::zeros());
         self.work
             .vg
@@ -278,8 +278,7 @@ impl<const D: usize> Sph<D> {
                 if !adami || full[i] == 0.0 {
                     return;
                 }
-                let only =
-                    multi.then(|| nearest_material(i, nl, phase, material, position, &periodic));
+                let only = nearest.map(|m| m[i]);
                 let (mut sw, mut sv) = (0.0, SVector::<f64, D>::zeros());
                 for &j in nl.of(i) {
                     let j = j as usize;
@@ -373,7 +372,7 @@ impl<const D: usize> Sph<D> {
 
 /// Material of wall particle `i`'s nearest moving neighbour (the first in list order among
 /// equals; `u16::MAX` when it has none).
-fn nearest_material<const D: usize>(
+pub(super) fn nearest_material<const D: usize>(
     i: usize,
     nl: &landslide_core::neighbour::NeighbourList,
     phase: &[Phase],

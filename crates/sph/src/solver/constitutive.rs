@@ -84,7 +84,7 @@ impl<const D: usize> Sph<D> {
                 &st.volume,
                 &st.material,
                 &self.work.fs,
-                self.flags.multi.then_some(&self.work.is_water[..]),
+                self.multi.as_ref().map(|m| &m.masks.water[..]),
                 &self.periodic,
                 mean_only,
                 stress,

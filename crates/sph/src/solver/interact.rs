@@ -25,8 +25,8 @@ impl<const D: usize> Sph<D> {
             khyd: &self.work.khyd,
             fs: &self.work.fs,
             wc: &self.work.wc,
-            needs_grad: &self.work.needs_grad,
-            alpha: &self.work.alpha,
+            needs_grad: self.multi.as_ref().map_or(&[], |m| &m.masks.needs_grad[..]),
+            alpha: self.multi.as_ref().map_or(&[], |m| &m.masks.alpha[..]),
         };
         let h = self.kernel.h;
         let f = self.flags;

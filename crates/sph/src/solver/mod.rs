@@ -186,6 +186,7 @@ impl<const D: usize> Sph<D> {
             + cap(&self.deriv)
             + cap(&self.vgrad)
             + self.lists.list.heap_bytes()
+            + self.multi.as_ref().map_or(0, |m| m.masks.heap_bytes())
     }
 
     /// The stage list of a step.

@@ -5,6 +5,7 @@
 //! A scene without saturated soil builds none of this (`Sph::multi` is `None`, the plan has
 //! no `PorePressure` stage and the pass runs its standard form).
 
+use super::boundaries::nearest_material;
 use super::materials::Materials;
 use super::Sph;
 use crate::geostatic::{k0_stress, measured_k0, overburden};
@@ -12,6 +13,7 @@ use crate::pore::{pore_pressures, Hydrostatic, PoreInput};
 use landslide_core::scene::{Scene, SceneError};
 use landslide_core::{ParticleStore, Phase};
 use nalgebra::SVector;
+use rayon::prelude::*;
 
 /// The two-phase set-up of a scene with saturated soil.
 #[derive(Clone, Debug)]
@@ -24,18 +26,48 @@ pub(super) struct Multiphase<const D: usize> {
     pub hydro: Hydrostatic<D>,
     /// K0 of each saturated full-stress material (name, K0) used for the initial stress.
     pub k0: Vec<(String, f64)>,
-    /// Per particle, rebuilt by each `PorePressure` stage (the store is reordered by cell).
-    saturated_mask: Vec<bool>,
-    water_mask: Vec<bool>,
-    moving_mask: Vec<bool>,
+    /// Per-particle masks, rebuilt after each reorder of the store.
+    pub masks: Masks,
+}
+
+/// What each particle is, for the soil–water terms (indexed like the store; rebuilt by the
+/// first `PorePressure` stage after the neighbour stage has reordered the store).
+#[derive(Clone, Debug, Default)]
+pub(super) struct Masks {
+    pub saturated: Vec<bool>,
+    pub water: Vec<bool>,
+    pub moving: Vec<bool>,
+    /// The particle's law needs its velocity gradient (active EOS law or full-stress law).
+    pub needs_grad: Vec<bool>,
+    /// Artificial viscosity of the particle's material (walls: 0, unused).
+    pub alpha: Vec<f64>,
+    /// Wall particles: the material of the nearest moving neighbour at the list build, whose
+    /// neighbours alone give its Adami pressure and ghost velocity (`boundaries.rs`); moving
+    /// particles: unused.
+    pub wall_material: Vec<u16>,
+    /// The neighbour-list build the masks belong to.
+    built_at: Option<usize>,
+}
+
+impl Masks {
+    /// Heap bytes (capacities).
+    pub fn heap_bytes(&self) -> usize {
+        use super::columns::cap;
+        cap(&self.saturated)
+            + cap(&self.water)
+            + cap(&self.moving)
+            + cap(&self.needs_grad)
+            + cap(&self.alpha)
+            + cap(&self.wall_material)
+    }
 }
 
 impl<const D: usize> Multiphase<D> {
     /// The two-phase set-up, or `None` when the scene has no saturated soil.
     ///
     /// The still-water surface is the top of the water particles at t = 0 (the highest centre
-    /// + dp/2 along −g), which is the fill's `water.level` on the lattice and the surface the
-    /// hydrostatic initial state integrates from, so p_w and the initial pressures agree.
+    /// plus dp/2 along −g), which is the fill's `water.level` on the lattice and the surface
+    /// the hydrostatic initial state integrates from, so p_w and the initial pressures agree.
     pub fn new(
         scene: &Scene<D>,
         store: &ParticleStore<D>,
@@ -95,22 +127,8 @@ impl<const D: usize> Multiphase<D> {
                 surface,
             },
             k0,
-            saturated_mask: Vec::new(),
-            water_mask: Vec::new(),
-            moving_mask: Vec::new(),
+            masks: Masks::default(),
         }))
-    }
-
-    /// Is particle `i` water (a moving particle of a water material).
-    #[inline]
-    pub fn is_water(&self, phase: Phase, material: u16) -> bool {
-        phase != Phase::Boundary && self.water[material as usize]
-    }
-
-    /// Is particle `i` saturated soil.
-    #[inline]
-    pub fn is_saturated(&self, phase: Phase, material: u16) -> bool {
-        phase != Phase::Boundary && self.saturated[material as usize]
     }
 
     /// The at-rest state (`numerics.sph.hydrostatic_init`, after the single-phase start has set
@@ -194,39 +212,72 @@ impl<const D: usize> Multiphase<D> {
 
 impl<const D: usize> Sph<D> {
     /// The `PorePressure` stage: p_w of every saturated soil particle into the store's
-    /// `pore_pressure` column (`pore.rs`), from the water particles' EOS pressures of now.
+    /// `pore_pressure` column (`pore.rs`), from the water particles' EOS pressures of now; first
+    /// the per-particle masks when the store has been reordered since they were built.
     pub(super) fn pore_pressure(&mut self) {
+        let builds = self.lists.builds;
         let Some(mp) = self.multi.as_mut() else {
             return;
         };
         let st = &mut self.store;
-        let n = st.len();
-        let (phase, material) = (&st.phase, &st.material);
-        mp.saturated_mask.clear();
-        mp.water_mask.clear();
-        mp.moving_mask.clear();
-        for i in 0..n {
-            let (p, m) = (phase[i], material[i]);
-            let sat = mp.is_saturated(p, m);
-            let water = mp.is_water(p, m);
-            mp.saturated_mask.push(sat);
-            mp.water_mask.push(water);
-            mp.moving_mask.push(p != Phase::Boundary);
+        let mats = &self.mats;
+        if mp.masks.built_at != Some(builds) {
+            let (phase, material) = (&st.phase, &st.material);
+            let (sat, wat) = (&mp.saturated, &mp.water);
+            let m = &mut mp.masks;
+            let n = st.len();
+            let moving = |i: usize| phase[i] != Phase::Boundary;
+            m.saturated.clear();
+            m.saturated.par_extend(
+                (0..n)
+                    .into_par_iter()
+                    .map(|i| moving(i) && sat[material[i] as usize]),
+            );
+            m.water.clear();
+            m.water.par_extend(
+                (0..n)
+                    .into_par_iter()
+                    .map(|i| moving(i) && wat[material[i] as usize]),
+            );
+            m.moving.clear();
+            m.moving.par_extend((0..n).into_par_iter().map(moving));
+            m.needs_grad.clear();
+            m.needs_grad.par_extend((0..n).into_par_iter().map(|i| {
+                let k = material[i] as usize;
+                moving(i) && (mats.params[k].full_stress || mats.laws[k].active)
+            }));
+            m.alpha.clear();
+            m.alpha.par_extend((0..n).into_par_iter().map(|i| {
+                if moving(i) {
+                    mats.alpha[material[i] as usize]
+                } else {
+                    0.0
+                }
+            }));
+            m.wall_material.clear();
+            let (nl, position, periodic) = (&self.lists.list, &st.position, &self.periodic);
+            m.wall_material.par_extend((0..n).into_par_iter().map(|i| {
+                if moving(i) {
+                    u16::MAX
+                } else {
+                    nearest_material(i, nl, phase, material, position, periodic)
+                }
+            }));
+            m.built_at = Some(builds);
         }
         let Some(pore) = st.pore_pressure.as_mut() else {
             return;
         };
-        let mats = &self.mats;
-        let density = &st.density;
+        let (material, density) = (&st.material, &st.density);
         let water_pressure =
             |j: usize| mats.params[material[j] as usize].pressure(density[j], None);
         let inp = PoreInput {
             position: &st.position,
             mass: &st.mass,
             density,
-            saturated: &mp.saturated_mask,
-            water: &mp.water_mask,
-            moving: &mp.moving_mask,
+            saturated: &mp.masks.saturated,
+            water: &mp.masks.water,
+            moving: &mp.masks.moving,
         };
         pore_pressures(
             &self.kernel,

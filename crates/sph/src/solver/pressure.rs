@@ -41,12 +41,6 @@ pub(super) struct Work<const D: usize> {
     /// Multiphase: total stress of full-stress particles (σ′ − p_w I when saturated), the
     /// stress the pass and the wall pairs use (multiphase scenes with a full-stress law only).
     pub total: Vec<nalgebra::Matrix3<f64>>,
-    /// Multiphase: the particle's law needs its velocity gradient (`pass::interact_multi`).
-    pub needs_grad: Vec<bool>,
-    /// Multiphase: water particle (stress smoothing counts water as empty space for σ′).
-    pub is_water: Vec<bool>,
-    /// Multiphase: artificial viscosity of the particle's material (walls: unused).
-    pub alpha: Vec<f64>,
 }
 
 impl<const D: usize> Work<D> {
@@ -68,9 +62,6 @@ impl<const D: usize> Work<D> {
                 Vec::new()
             },
             total: Vec::new(),
-            needs_grad: Vec::new(),
-            is_water: Vec::new(),
-            alpha: Vec::new(),
         }
     }
 
@@ -85,9 +76,6 @@ impl<const D: usize> Work<D> {
             + cap(&self.is_wall)
             + cap(&self.khyd)
             + cap(&self.total)
-            + cap(&self.needs_grad)
-            + cap(&self.is_water)
-            + cap(&self.alpha)
     }
 }
 
@@ -112,7 +100,7 @@ impl<const D: usize> Sph<D> {
         } else {
             None
         };
-        let mphase = self.multi.as_ref();
+        let water_mask = self.multi.as_ref().map(|m| &m.masks.water[..]);
         let (phase, material, density, mass) = (&st.phase, &st.material, &st.density, &st.mass);
         let (position, velocity) = (&st.position, &st.velocity);
         let (full, dry) = (&self.cols.full, &w.dry);
@@ -140,7 +128,7 @@ impl<const D: usize> Sph<D> {
                     }
                 }
                 *vol = mass[i] / rho;
-                let water = mphase.is_some_and(|m| m.is_water(phase[i], material[i]));
+                let water = water_mask.is_some_and(|m| m[i]);
                 *pd = Pd {
                     x: position[i],
                     v: velocity[i],
@@ -205,37 +193,14 @@ impl<const D: usize> Sph<D> {
         }
     }
 
-    /// Multiphase inputs of the pass: which particles need their velocity gradient, which are
-    /// water, and with a full-stress law the total stresses (σ′ − p_w I of saturated soil)
-    /// and their D×D blocks without the 1/ρ² (`sr2`), −p I for the others.
+    /// Multiphase inputs of the pass with a full-stress law: the total stresses (σ′ − p_w I of
+    /// saturated soil) and their D×D blocks without the 1/ρ² (`sr2`), −p I for the others.
     fn multiphase_inputs(&mut self) {
         let n = self.store.len();
         let st = &self.store;
         let mats = &self.mats;
         let (phase, material) = (&st.phase, &st.material);
-        let Some(mphase) = self.multi.as_ref() else {
-            return;
-        };
         let w = &mut self.work;
-        w.needs_grad.clear();
-        w.needs_grad.extend((0..n).map(|i| {
-            phase[i] != Phase::Boundary && {
-                let k = material[i] as usize;
-                mats.params[k].full_stress || mats.laws[k].active
-            }
-        }));
-        w.is_water.clear();
-        w.is_water
-            .extend((0..n).map(|i| mphase.is_water(phase[i], material[i])));
-        w.alpha.clear();
-        w.alpha.extend((0..n).map(|i| {
-            if phase[i] == Phase::Boundary {
-                0.0
-            } else {
-                mats.alpha[material[i] as usize]
-            }
-        }));
-
         if !self.flags.full {
             return;
         }
