@@ -15,7 +15,7 @@
 //! same height through the standard form). That leaves the 1 % tolerance nothing to measure
 //! the interface with, so the pressure is checked with h = 1.5·√2 dp (`coefh` 1.5, lattice
 //! sum −0.9992), all three criteria at once; at the default kernel the interface and the
-//! speeds are checked (the pressure is printed).
+//! speeds are checked (the pressure is printed), with no-slip, free-slip and friction walls.
 
 mod common;
 use common::*;
@@ -26,7 +26,7 @@ const H_HEAVY: f64 = 0.24;
 const H_LIGHT: f64 = 0.24;
 const G: f64 = 9.81;
 
-fn scene_json(ratio: f64, coefh: f64) -> String {
+fn scene_json(ratio: f64, coefh: f64, contact: &str) -> String {
     let rho_h = 1000.0 * ratio;
     let level = H_HEAVY + H_LIGHT;
     format!(
@@ -40,15 +40,15 @@ fn scene_json(ratio: f64, coefh: f64) -> String {
       }},
       "bodies": [{{"shape": {{"box": {{"min": [0.0, 0.0], "max": [0.3, {H_HEAVY}]}}}}, "material": "heavy", "phase": "soil"}}],
       "water": {{"material": "water", "level": {level}, "region": {{"min": [0.0, 0.0], "max": [0.3, 0.6]}}}},
-      "boundaries": [{{"geometry": {{"container": {{"min": [0.0, 0.0], "max": [0.3, 0.6], "open_top": true}}}}}}],
+      "boundaries": [{{"geometry": {{"container": {{"min": [0.0, 0.0], "max": [0.3, 0.6], "open_top": true}}}}, "contact": {contact}}}],
       "end_time": 1.0,
       "numerics": {{"sph": {{"coefh": {coefh}}}}}
     }}"#
     )
 }
 
-fn check(ratio: f64, coefh: f64, check_pressure: bool) {
-    let scene = scene::<2>(&scene_json(ratio, coefh));
+fn check(ratio: f64, coefh: f64, contact: &str, check_pressure: bool) {
+    let scene = scene::<2>(&scene_json(ratio, coefh, contact));
     let mut s = solver(&scene);
     assert!(
         s.stages()
@@ -92,7 +92,7 @@ fn check(ratio: f64, coefh: f64, check_pressure: bool) {
     let dy = interface_height(&s) - y0;
     let v_tol = 0.01 * (G * DP).sqrt();
     println!(
-        "ratio {ratio}, coefh {coefh}: bottom p {p_bottom:.1} vs {p_ref:.1} ({:+.3} %), interface moved {:+.3} dp, \
+        "ratio {ratio}, coefh {coefh}, walls {contact}: bottom p {p_bottom:.1} vs {p_ref:.1} ({:+.3} %), interface moved {:+.3} dp, \
          rms speed {rms:.2e} (tol {v_tol:.2e})",
         100.0 * (p_bottom / p_ref - 1.0),
         dy / DP
@@ -107,13 +107,18 @@ fn check(ratio: f64, coefh: f64, check_pressure: bool) {
 #[test]
 fn heavy_layer_under_light_rests_over_density_ratios_1_3_to_2_7() {
     for ratio in [1.3, 2.0, 2.7] {
-        check(ratio, 1.5, true);
+        check(ratio, 1.5, r#""no_slip""#, true);
     }
 }
 
+/// The default kernel, and each wall contact (no-slip, free-slip, Coulomb friction 0.4).
 #[test]
 fn interface_rests_at_the_default_kernel() {
-    for ratio in [1.3, 2.0, 2.7] {
-        check(ratio, 1.0, false);
+    for (ratio, contact) in [
+        (1.3, r#""no_slip""#),
+        (2.0, r#""free_slip""#),
+        (2.7, r#"{"friction": {"coefficient": 0.4}}"#),
+    ] {
+        check(ratio, 1.0, contact, false);
     }
 }

@@ -70,9 +70,21 @@ fn water_cases_run_the_soil_water_stages_with_one_sound_speed() {
     ] {
         let scene = scene::<2>(&case(name, Some(dp)));
         let s = solver(&scene);
-        // Symplectic: a pore-pressure stage before each of the two pressure stages, and both
-        // passes in the multiphase form.
-        assert_eq!(multiphase_stages(s.stages()), 4, "{name}: {:?}", s.stages());
+        // A pore-pressure stage before each pressure stage and every pass in the multiphase
+        // form: two of each with the symplectic integrator (submerged-column-2d), one of each
+        // with Verlet (the rzadkiewicz cases ask for it).
+        let passes = s
+            .stages()
+            .iter()
+            .filter(|st| matches!(st, Stage::Pressure))
+            .count();
+        assert!(passes >= 1, "{name}: {:?}", s.stages());
+        assert_eq!(
+            multiphase_stages(s.stages()),
+            2 * passes,
+            "{name}: {:?}",
+            s.stages()
+        );
         let rep = s.report();
         assert!(!rep.skipped.iter().any(|k| k == NOTE), "{name}");
         let m = &rep.facts["multiphase"];

@@ -157,7 +157,9 @@ impl<const D: usize> Sph<D> {
                 *kh = mp.khyd;
             });
         if multi {
-            self.multiphase_inputs();
+            if self.flags.full {
+                self.total_stress_inputs();
+            }
         } else if self.flags.full {
             // σ/ρ² of full-stress particles, −p/ρ² I of the others (walls included).
             let w = &mut self.work;
@@ -195,15 +197,12 @@ impl<const D: usize> Sph<D> {
 
     /// Multiphase inputs of the pass with a full-stress law: the total stresses (σ′ − p_w I of
     /// saturated soil) and their D×D blocks without the 1/ρ² (`sr2`), −p I for the others.
-    fn multiphase_inputs(&mut self) {
+    fn total_stress_inputs(&mut self) {
         let n = self.store.len();
         let st = &self.store;
         let mats = &self.mats;
         let (phase, material) = (&st.phase, &st.material);
         let w = &mut self.work;
-        if !self.flags.full {
-            return;
-        }
         let (Some(stress), Some(pore)) = (st.stress.as_deref(), st.pore_pressure.as_deref()) else {
             return;
         };
