@@ -5,11 +5,23 @@
 //!
 //! Exit codes: 0 success, 1 an output could not be written, 2 bad input (scene file,
 //! case name, arguments; one line `error: ...` on stderr), 3 the run blew up (the reason
-//! is printed, every output written so far is kept).
+//! is printed, every output written so far is kept), 130 / 143 interrupted by SIGINT /
+//! SIGTERM (the run stopped after its step and wrote its summary; a second signal exits at
+//! once).
+
+/// `println!` that does not panic when stdout is closed (`landslide cases | head`): a write
+/// error on stdout only means nobody reads the rest.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
 
 mod cases;
 mod compare;
 mod figures;
+mod interrupt;
 mod numfmt;
 mod plot;
 mod progress;
@@ -37,6 +49,12 @@ struct Cli {
 enum Command {
     /// Run a scene file (or a shipped case by name) and write a run folder.
     Run(run::RunArgs),
+    /// Continue a run from its checkpoint (RUN_DIR/checkpoint.bin): the same numbers as if it
+    /// had never stopped.
+    Resume(run::ResumeArgs),
+    /// Check a scene without running it: the file, both methods' numerics, the particle count
+    /// and each method's memory estimate (exit 0 when it would run, 2 otherwise).
+    Check(run::CheckArgs),
     /// List the scenes shipped with the binary (benchmarks/cases).
     Cases,
     /// Redraw the PNG plots of a run folder.
@@ -57,6 +75,8 @@ enum Command {
 pub enum CliError {
     /// Bad scene, case name or argument: exit 2.
     Input(String),
+    /// A scene that cannot be run (kept typed so a caller can tell which value failed): exit 2.
+    Scene(landslide_core::scene::SceneError),
     /// An output could not be written or read: exit 1.
     Output(String),
 }
@@ -64,13 +84,14 @@ pub enum CliError {
 impl CliError {
     fn code(&self) -> u8 {
         match self {
-            CliError::Input(_) => 2,
+            CliError::Input(_) | CliError::Scene(_) => 2,
             CliError::Output(_) => 1,
         }
     }
-    fn message(&self) -> &str {
+    fn message(&self) -> String {
         match self {
-            CliError::Input(m) | CliError::Output(m) => m,
+            CliError::Input(m) | CliError::Output(m) => m.clone(),
+            CliError::Scene(e) => e.to_string(),
         }
     }
 }
@@ -79,6 +100,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => run::run(&args),
+        Command::Check(args) => run::check(&args),
+        Command::Resume(args) => run::resume(&args),
         Command::Cases => {
             list_cases();
             Ok(ExitCode::SUCCESS)
@@ -101,10 +124,18 @@ fn main() -> ExitCode {
 fn list_cases() {
     let all: Vec<_> = cases::all().collect();
     if all.is_empty() {
-        println!("no shipped cases (benchmarks/cases was empty at build time)");
+        say!("no shipped cases (benchmarks/cases was empty at build time)");
         return;
     }
+    let costs: serde_json::Value =
+        serde_json::from_str(cases::CASE_COSTS).unwrap_or(serde_json::Value::Null);
     let width = all.iter().map(|c| c.name.len()).max().unwrap_or(0);
+    say!(
+        "{:<width$}  dim  {:>22}  {:>22}  description",
+        "case",
+        "SPH particles / wall",
+        "MPM particles / wall"
+    );
     for c in all {
         // Only the header fields are read here; the full scene is validated when it runs.
         let v: serde_json::Value = serde_json::from_str(c.text).unwrap_or(serde_json::Value::Null);
@@ -115,6 +146,37 @@ fn list_cases() {
             .unwrap_or("?".into());
         let desc = v.get("description").and_then(|d| d.as_str()).unwrap_or("");
         let first = desc.split(". ").next().unwrap_or("");
-        println!("{:<width$}  {dim}  {first}", c.name);
+        // One line a case: the first sentence, cut at 60 characters.
+        let first = match first.char_indices().nth(60) {
+            Some((k, _)) => format!("{}…", &first[..k]),
+            None => first.to_string(),
+        };
+        let cost = |method: &str| {
+            let m = &costs["cases"][c.name][method];
+            match (m["particles"].as_u64(), m["wall_s"].as_f64()) {
+                (Some(n), Some(w)) => {
+                    let stop = match m["stopped_by"].as_str() {
+                        Some("blow_up") => " (blew up)",
+                        _ => "",
+                    };
+                    format!("{n} / {}{stop}", progress::human_duration(w))
+                }
+                _ => "not measured".into(),
+            }
+        };
+        say!(
+            "{:<width$}  {dim:<3}  {:>22}  {:>22}  {first}",
+            c.name,
+            cost("sph"),
+            cost("mpm")
+        );
+    }
+    if let Some(settings) = costs["settings"].as_str() {
+        say!(
+            "\nwall times: {settings}, on the project's 2-core machine ({}).",
+            costs["command"]
+                .as_str()
+                .unwrap_or("landslide-benchmarks costs")
+        );
     }
 }

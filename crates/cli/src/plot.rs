@@ -13,6 +13,23 @@ pub(crate) use landslide_report::plotting::register_font;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
+/// Draw a PNG to a temporary name in the same folder (`<stem>.partial.png`: plotters picks
+/// the format from the extension) and rename it into place, so a reader never sees half an
+/// image and an interrupted plot leaves the previous one.
+pub(crate) fn atomic_png(
+    path: &Path,
+    draw: impl FnOnce(&Path) -> Result<(), String>,
+) -> Result<(), String> {
+    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("plot");
+    let tmp = path.with_file_name(format!("{stem}.partial.png"));
+    let result = draw(&tmp)
+        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display())));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
 pub(crate) fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> String + '_ {
     move |e| format!("{}: cannot draw: {e}", path.display())
 }
@@ -197,6 +214,16 @@ pub fn plot_series(
     dimension: usize,
     path: &Path,
 ) -> Result<(), String> {
+    crate::plot::atomic_png(path, |tmp| plot_series_to(series, title, dimension, tmp))
+}
+
+/// Draw `series.png` from a series.
+fn plot_series_to(
+    series: &Series,
+    title: &str,
+    dimension: usize,
+    path: &Path,
+) -> Result<(), String> {
     register_font()?;
     let time = series
         .column("time_s")
@@ -373,6 +400,11 @@ pub(crate) fn colour_bar(
 
 /// Draw `snapshot.png`: particles coloured by speed.
 pub fn plot_snapshot(p: &Particles, title: &str, dp: f64, path: &Path) -> Result<(), String> {
+    crate::plot::atomic_png(path, |tmp| plot_snapshot_to(p, title, dp, tmp))
+}
+
+/// Draw `snapshot.png`: particles coloured by speed.
+fn plot_snapshot_to(p: &Particles, title: &str, dp: f64, path: &Path) -> Result<(), String> {
     register_font()?;
     let v_max = finite_range(
         p.speed
@@ -437,7 +469,49 @@ pub fn draw_run_plots(
         plot_snapshot(p, &format!("{title}: last state"), dp, &out)?;
         written.push(out);
     }
+    let profiles = run_dir.join(landslide_core::output::free_surface::FILE);
+    if profiles.is_file() {
+        let out = run_dir.join("free_surface.png");
+        plot_free_surface(&profiles, title, &out)?;
+        written.push(out);
+    }
     Ok(written)
+}
+
+/// `free_surface.png`: η(x) of every profile in `free_surface.csv`, the still-water level
+/// (η = 0) drawn as a pale line.
+pub fn plot_free_surface(csv: &Path, title: &str, out: &Path) -> Result<(), String> {
+    let s = Series::read(csv).map_err(|e| e.to_string())?;
+    let x = s
+        .column("x_m")
+        .ok_or_else(|| format!("{}: no x_m column", csv.display()))?;
+    let mut curves = Vec::new();
+    for (k, name) in s.columns.iter().enumerate().skip(1) {
+        let t = name.strip_prefix("eta_m_t=").unwrap_or(name);
+        let eta = s.column(name).unwrap_or_default();
+        curves.push(crate::figures::Curve {
+            label: format!("t = {t} s"),
+            colour: k - 1,
+            points: x.iter().copied().zip(eta).collect(),
+            pale: false,
+        });
+    }
+    if let (Some(lo), Some(hi)) = (x.first(), x.last()) {
+        curves.push(crate::figures::Curve {
+            label: "still-water level".into(),
+            colour: 5,
+            points: vec![(*lo, 0.0), (*hi, 0.0)],
+            pale: true,
+        });
+    }
+    let panel = crate::figures::Panel {
+        title: "Free-surface elevation η above the still-water level".into(),
+        x_label: "x (m)".into(),
+        y_label: "η (m)".into(),
+        curves,
+        marks: None,
+    };
+    crate::figures::lines(&[panel], title, out)
 }
 
 #[cfg(test)]

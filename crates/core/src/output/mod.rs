@@ -9,6 +9,7 @@
 //! <out>/snapshots.pvd  ParaView collection of the VTK snapshots, with their times
 //! <out>/vtk/*.vtu      particle snapshots (VTK XML unstructured grid, base64 binary)
 //! <out>/*.png          plots drawn by the `landslide` command
+//! <out>/.landslide.lock held by the live run (one run per folder, see [`lock`])
 //! ```
 //!
 //! Writers return [`OutputError`] naming the file, so an I/O failure reads as one line.
@@ -16,12 +17,36 @@
 pub mod deposit;
 pub(crate) mod energy;
 pub mod free_surface;
+pub mod lock;
 pub mod series;
 pub mod summary;
 pub mod vtk;
 pub(crate) mod writer;
 
 use std::path::{Path, PathBuf};
+
+/// Open `path` for appending after cutting it to `bytes` (a resumed run continues a file from
+/// the checkpoint's length; a file shorter than that means the folder is not the one the
+/// checkpoint was written in).
+pub(crate) fn open_cut(path: &Path, bytes: u64) -> Result<std::fs::File, OutputError> {
+    let f = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(path)
+        .map_err(|e| OutputError::new(path, e))?;
+    let len = f.metadata().map_err(|e| OutputError::new(path, e))?.len();
+    if len < bytes {
+        return Err(OutputError::new(
+            path,
+            format!("{len} bytes, shorter than the {bytes} the checkpoint recorded"),
+        ));
+    }
+    f.set_len(bytes).map_err(|e| OutputError::new(path, e))?;
+    let mut f = f;
+    std::io::Seek::seek(&mut f, std::io::SeekFrom::End(0))
+        .map_err(|e| OutputError::new(path, e))?;
+    Ok(f)
+}
 
 /// An output file could not be written or read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -82,6 +107,16 @@ impl RunFolder {
         Ok(f)
     }
 
+    /// The folder of a run being resumed: nothing is removed, `vtk/` is made if asked for.
+    pub fn reopen(root: impl Into<PathBuf>, with_vtk: bool) -> Result<Self, OutputError> {
+        let f = Self::new(root);
+        if with_vtk {
+            let vtk = f.vtk_dir();
+            std::fs::create_dir_all(&vtk).map_err(|e| OutputError::new(&vtk, e))?;
+        }
+        Ok(f)
+    }
+
     pub fn summary(&self) -> PathBuf {
         self.root.join(Self::SUMMARY)
     }
@@ -96,6 +131,9 @@ impl RunFolder {
     }
     pub fn vtk_dir(&self) -> PathBuf {
         self.root.join(Self::VTK_DIR)
+    }
+    pub fn checkpoint(&self) -> PathBuf {
+        self.root.join(crate::checkpoint::FILE)
     }
     pub fn free_surface(&self) -> PathBuf {
         self.root.join(free_surface::FILE)

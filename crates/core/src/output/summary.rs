@@ -19,6 +19,8 @@ pub enum StopKind {
     EndTime,
     Rest,
     BlowUp,
+    /// Stopped on request (a signal) after a completed step; the state is consistent.
+    Interrupted,
 }
 
 /// Where and why a run blew up.
@@ -132,7 +134,14 @@ impl RunSummary {
     pub fn write(&self, path: impl AsRef<Path>) -> Result<(), OutputError> {
         let path = path.as_ref();
         let text = serde_json::to_string_pretty(self).map_err(|e| OutputError::new(path, e))?;
-        std::fs::write(path, text + "\n").map_err(|e| OutputError::new(path, e))
+        // Written to a temporary name and renamed: a reader never sees half a summary.
+        let tmp = path.with_extension("json.tmp");
+        std::fs::write(&tmp, text + "\n")
+            .and_then(|()| std::fs::rename(&tmp, path))
+            .map_err(|e| {
+                let _ = std::fs::remove_file(&tmp);
+                OutputError::new(path, e)
+            })
     }
 
     pub fn read(path: impl AsRef<Path>) -> Result<Self, OutputError> {
@@ -208,8 +217,10 @@ pub(crate) struct RunRecord<'a, const D: usize> {
     /// Particles outside the domain at the stop.
     pub outside: usize,
     pub writer: &'a Writer,
-    /// When the run started.
+    /// When the run (or, resumed, this part of it) started.
     pub started: Instant,
+    /// Wall seconds of the run before a resume (0 for a run in one go).
+    pub prior_wall_s: f64,
 }
 
 impl RunSummary {
@@ -226,6 +237,7 @@ impl RunSummary {
             outside,
             writer,
             started,
+            prior_wall_s,
         } = run;
         let store = solver.store();
         let particles = store.len();
@@ -245,7 +257,7 @@ impl RunSummary {
             threads: rayon::current_num_threads(),
             steps: steps.count,
             simulated_time_s: t,
-            wall_time_s: started.elapsed().as_secs_f64(),
+            wall_time_s: prior_wall_s + started.elapsed().as_secs_f64(),
             step_wall_time_s: steps.wall_s,
             particle_steps_per_s: if steps.wall_s > 0.0 {
                 particles as f64 * steps.count as f64 / steps.wall_s
