@@ -8,7 +8,8 @@
 //! when tan θ < tan φ and flows when tan θ > tan φ.
 //! Measure: mean displacement of the face layer (soil particles within 2 dp of the face) after
 //! 0.6 s. Criterion: holds = below 0.5 dp, flows = above 0.5 dp, for θ = 25°, 30° (hold) and
-//! 40°, 50° (flow).
+//! 40°, 50° (flow) at φ = 35°, and at φ = 25° for θ = 20° (holds) and 30° (flows): the same
+//! ±5° around φ, chosen with the criterion before the φ = 25° runs.
 //!
 //! History of the criterion (honest record): it was first set at 0.4 s with "flows = above
 //! 2 dp", from a rigid slab sliding at g ρ′/ρ_sat (sin θ − cos θ tan φ) (3.8 dp at 40°). The
@@ -37,7 +38,7 @@ const T_END: f64 = 0.6;
 /// Holds below, flows above (face-layer displacement after `T_END`, in dp).
 const THRESHOLD: f64 = 0.5;
 
-fn scene_json(theta_deg: f64, saturated: bool) -> String {
+fn scene_json(theta_deg: f64, phi_deg: f64, saturated: bool) -> String {
     let l = H / theta_deg.to_radians().tan();
     let pore = if saturated {
         r#""pore_water": {"porosity": 0.4, "hydraulic_conductivity": 1e-4},"#
@@ -52,7 +53,7 @@ fn scene_json(theta_deg: f64, saturated: bool) -> String {
         "water": {{"density": 1000.0, "rheology": {{"law": "newtonian", "viscosity": 0.001}}}},
         "sand": {{"density": 2000.0, {pore}
                   "rheology": {{"law": "mohr_coulomb", "young_modulus": 2e6, "poisson_ratio": 0.3,
-                               "cohesion": 0.0, "friction_angle": 35.0}}}}
+                               "cohesion": 0.0, "friction_angle": {phi_deg}}}}}
       }},
       "bodies": [{{"shape": {{"triangle": {{"vertices": [[0.0, 0.0], [{l}, 0.0], [0.0, {H}]]}}}}, "material": "sand", "phase": "soil"}}],
       "water": {{"material": "water", "level": {LEVEL}, "region": {{"min": [0.0, 0.0], "max": [{WIDTH}, 0.3]}}}},
@@ -64,8 +65,8 @@ fn scene_json(theta_deg: f64, saturated: bool) -> String {
 }
 
 /// Mean displacement (in dp) of the face layer after `T_END`.
-fn face_displacement(theta_deg: f64, saturated: bool) -> f64 {
-    let scene = scene::<2>(&scene_json(theta_deg, saturated));
+fn face_displacement(theta_deg: f64, phi_deg: f64, saturated: bool) -> f64 {
+    let scene = scene::<2>(&scene_json(theta_deg, phi_deg, saturated));
     let mut s = solver(&scene);
     let l = H / theta_deg.to_radians().tan();
     // Distance below the face x/l + y/H = 1.
@@ -88,7 +89,7 @@ fn face_displacement(theta_deg: f64, saturated: bool) -> f64 {
     }
     let d = sum / n as f64 / DP;
     println!(
-        "θ = {theta_deg}°, {}: face layer ({n} particles) moved {d:.3} dp in {T_END} s",
+        "θ = {theta_deg}°, φ = {phi_deg}°, {}: face layer ({n} particles) moved {d:.3} dp in {T_END} s",
         if saturated {
             "effective stress"
         } else {
@@ -101,7 +102,7 @@ fn face_displacement(theta_deg: f64, saturated: bool) -> f64 {
 #[test]
 fn submerged_slope_flatter_than_phi_holds() {
     for theta in [25.0, 30.0] {
-        let d = face_displacement(theta, true);
+        let d = face_displacement(theta, 35.0, true);
         assert!(d < THRESHOLD, "θ = {theta}°: moved {d} dp");
     }
 }
@@ -109,14 +110,24 @@ fn submerged_slope_flatter_than_phi_holds() {
 #[test]
 fn submerged_slope_steeper_than_phi_flows() {
     for theta in [40.0, 50.0] {
-        let d = face_displacement(theta, true);
+        let d = face_displacement(theta, 35.0, true);
         assert!(d > THRESHOLD, "θ = {theta}°: moved only {d} dp");
     }
 }
 
+/// The limit follows φ: at φ = 25° the face at 20° holds and the face at 30° (which holds at
+/// φ = 35°) flows.
+#[test]
+fn submerged_slope_limit_moves_with_phi() {
+    let d = face_displacement(20.0, 25.0, true);
+    assert!(d < THRESHOLD, "θ = 20°, φ = 25°: moved {d} dp");
+    let d = face_displacement(30.0, 25.0, true);
+    assert!(d > THRESHOLD, "θ = 30°, φ = 25°: moved only {d} dp");
+}
+
 #[test]
 fn total_stress_model_wrongly_holds_a_slope_steeper_than_phi() {
-    let d = face_displacement(40.0, false);
+    let d = face_displacement(40.0, 35.0, false);
     assert!(
         d < THRESHOLD,
         "the total-stress soil was expected to hold (wrongly) at θ = 40°: moved {d} dp"

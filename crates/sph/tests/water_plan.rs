@@ -10,7 +10,8 @@
 //!   `waves.rs`, η = top water centre + dp/2 − level, exact to round-off), so no wall particle
 //!   (the tank walls reach 0.9 m above the water) and no sand particle is counted as water.
 //! * Bad input: a pressure-dependent law without its friction angle is one line naming the
-//!   JSON path; dynamic boundaries with saturated soil are refused at `numerics.sph.boundary`.
+//!   JSON path; dynamic boundaries with saturated soil are refused at `numerics.sph.boundary`;
+//!   saturated soil with no water and a water level above the domain (core's checks) too.
 
 mod common;
 use common::*;
@@ -171,4 +172,30 @@ fn dynamic_boundaries_are_refused_with_saturated_soil() {
         msg.starts_with("bad.json: numerics.sph.boundary: "),
         "{msg}"
     );
+}
+
+/// Core's validation of a water scene, as SPH meets it: saturated soil with no water in the
+/// scene and a still-water level above the domain are one line naming the JSON path (the
+/// messages are core's, `crates/core/src/validate/{materials,water}.rs`).
+#[test]
+fn saturated_soil_without_water_and_a_level_above_the_domain_are_one_line_errors() {
+    let base: serde_json::Value =
+        serde_json::from_str(&case("rzadkiewicz-coulomb-2d", Some(0.04))).unwrap();
+    let mut no_water = base.clone();
+    no_water.as_object_mut().unwrap().remove("water");
+    no_water["probes"]
+        .as_object_mut()
+        .unwrap()
+        .remove("free_surface");
+    let mut high = base;
+    high["water"]["level"] = serde_json::json!(3.0); // the domain ends at y = 2.6
+    for (v, path) in [
+        (no_water, "bad.json: materials.sand.pore_water: "),
+        (high, "bad.json: water.level: "),
+    ] {
+        let msg = scene_error(&v.to_string());
+        println!("{msg}");
+        assert_eq!(msg.lines().count(), 1, "{msg}");
+        assert!(msg.starts_with(path), "{msg}");
+    }
 }
