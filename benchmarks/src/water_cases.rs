@@ -59,10 +59,6 @@ pub mod rzadkiewicz {
                 "contact": "no_slip" }],
             "end_time": 1.0,
             "output": { "interval": 0.05 },
-            // SPH: Verlet (one force pass a step) instead of the symplectic default: at dp 0.02
-            // the trough at 0.4 s / 0.8 s and the crest at 0.8 s agree to 0.4 % / 0.4 % / 0.1 %
-            // with the symplectic run (crates/sph/README.md, "Water") at 1.7 times the speed.
-            "numerics": { "sph": { "integrator": "verlet" } },
             // The wave keeps moving after the slide stops: run to the end time.
             "rest": { "enabled": false },
             "probes": {
@@ -83,7 +79,7 @@ pub mod rzadkiewicz {
     /// τ_y = 100 Pa and μ = 1 Pa·sⁿ **assumed** (the paper chose them by a parametric study it
     /// does not print).
     pub fn hbp() -> Value {
-        scene(
+        let mut v = scene(
             "rzadkiewicz-2d",
             "Submarine sand slide on a 45 deg slope and the wave it raises (paper 000, Rzadkiewicz et al. 1997): \
              saturated sand rho = 1950 kg/m3 as a Herschel-Bulkley-Papanastasiou fluid (m = 100, n = 2; \
@@ -91,7 +87,14 @@ pub mod rzadkiewicz {
              See benchmarks/cases/ASSUMPTIONS.md.",
             json!({ "law": "herschel_bulkley", "yield_stress": 100.0, "consistency": 1.0,
                     "flow_index": 2.0, "regularisation": 100.0 }),
-        )
+        );
+        // SPH: Verlet (one force pass a step) instead of the symplectic default: at dp 0.02
+        // the trough at 0.4 s / 0.8 s and the crest at 0.8 s agree to 0.4 % / 0.4 % / 0.1 %
+        // with the symplectic run at 1.7 times the speed (crates/sph/WATER_RESULTS.md). Not
+        // for the Coulomb variant: its cohesionless sand has no viscosity where p′ ≤ 0 and
+        // blows up under Verlet at dp 0.02 (t = 0.35 s), while the symplectic run reaches 1 s.
+        v["numerics"] = json!({ "sph": { "integrator": "verlet" } });
+        v
     }
 
     /// Paper 000's second model: its Coulomb yield criterion τ = c + σ′ tanφ with "typical"
