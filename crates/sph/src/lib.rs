@@ -113,6 +113,11 @@
 //!   `σ′_v = −(p_v − p_h)`, `σ′_h = K0 σ′_v`, K0 the law's own uniaxial-strain ratio (ν/(1 − ν)).
 //!   Tests: `buoyancy.rs` (σ′_v = ρ′ g (H − z)), `submerged_slope.rs` (the limit tanθ = tanφ
 //!   under water, and the wrong hold of a total-stress soil).
+//! * **Integrator**: `rzadkiewicz-2d` (HBP) runs Verlet (one pass a step, 1.7× the speed, the
+//!   wave within 0.5 % of symplectic); `rzadkiewicz-coulomb-2d` keeps the symplectic default:
+//!   its cohesionless sand has no viscosity where p′ ≤ 0 and blew up under Verlet at dp 0.02
+//!   (t = 0.35 s, ρ/ρ0 = 0.34 inside the slide). Case results, self-convergence, the yield-stress
+//!   sensitivity and the cost: `crates/sph/WATER_RESULTS.md`.
 //!
 //! # Boundaries
 //! Fixed wall particles sampled from terrain and walls (⌈2h/dp⌉ layers: the full support),
