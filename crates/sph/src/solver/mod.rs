@@ -11,6 +11,7 @@ mod health;
 mod integrate;
 mod interact;
 mod materials;
+mod multiphase;
 mod neighbours;
 mod plan;
 mod pressure;
@@ -30,6 +31,7 @@ use landslide_core::scene::{Scene, SceneError};
 use landslide_core::{MethodReport, ParticleStore, Solver, StepError};
 use landslide_rheology::{PressureSource, Rheology};
 use materials::Materials;
+use multiphase::Multiphase;
 use nalgebra::{SMatrix, SVector};
 use neighbours::Neighbours;
 use plan::{Flags, Plan};
@@ -46,6 +48,8 @@ pub struct Sph<const D: usize> {
     periodic: Option<Periodic>,
     /// Per-material EOS and law parameters (`materials.rs`).
     mats: Materials,
+    /// Soil and water as two phases, in scenes with saturated soil (`multiphase.rs`).
+    multi: Option<Multiphase<D>>,
     /// The optional terms the scene needs, and the plan built from them (`plan.rs`).
     flags: Flags,
     plan: Plan,
@@ -74,22 +78,39 @@ impl<const D: usize> Sph<D> {
     /// first dt).
     pub fn new(scene: &Scene<D>, mut store: ParticleStore<D>) -> Result<Self, SceneError> {
         let file = scene.file_label.as_str();
-        let num = numerics(scene)?;
+        let (num, alpha_set) = numerics(scene)?;
         require_material_and_particles(scene, &store)?;
         let kernel = Kernel::new(num.kernel, num.coefh * (D as f64).sqrt() * scene.dp, D);
-        let mats = Materials::new(scene, &store, &num, kernel.h)?;
+        let mut mats = Materials::new(scene, &store, &num, kernel.h)?;
+        mats.set_phase_artificial_viscosity(&num, alpha_set);
         let periodic = periodic_direction::<D>(&num, &kernel, file)?;
         let mut cols = Columns::moving(store.len());
         let walls = Walls::add(
             scene, &num, kernel.h, periodic, &mats, &mut store, &mut cols,
         )?;
         let slip = cols.full.contains(&0.0);
-        let flags = Flags::new(mats.any_full_stress, mats.any_eos_viscous, slip, &num);
-        // Full-stress laws start from σ = 0 (the scene seeds no initial stress; an isotropic
-        // geostatic start was tried and made mediterranean-2d fail earlier, step ≈ 400 vs 590).
-        store.allocate_optional(mats.optional_columns());
+        let multi = Multiphase::new(scene, &store, &mats)?;
+        if multi.is_some() {
+            num.check_multiphase(file)?;
+        }
+        let flags = Flags::new(
+            mats.any_full_stress,
+            mats.any_eos_viscous,
+            slip,
+            multi.is_some(),
+            &num,
+        );
+        // Dry full-stress laws start from σ = 0 (the scene seeds no initial stress; an isotropic
+        // geostatic start was tried and made mediterranean-2d fail earlier, step ≈ 400 vs 590);
+        // saturated ones from the K0 effective stress (`multiphase.rs`).
+        let mut optional = mats.optional_columns();
+        optional.pore_pressure = multi.is_some();
+        store.allocate_optional(optional);
         if num.hydrostatic_init && scene.gravity.norm() > 0.0 {
             mats.hydrostatic_density(&mut store, &scene.gravity, scene.dp);
+            if let Some(m) = &multi {
+                m.initial_state(&mats, &mut store, &scene.gravity, scene.dp);
+            }
         }
         let plan = Plan::new(&num, &flags, scene.boundaries.is_empty(), &mats.skipped);
         let n = store.len();
@@ -103,6 +124,7 @@ impl<const D: usize> Sph<D> {
             gravity: scene.gravity,
             periodic,
             mats,
+            multi,
             flags,
             plan,
             cols,
@@ -132,6 +154,7 @@ impl<const D: usize> Sph<D> {
         }
         let dt0 = self.num.cfl * self.kernel.h / self.mats.c_max;
         self.bin(0.0);
+        self.pore_pressure();
         self.pressure();
         if self.flags.art {
             self.artificial_stress();
@@ -164,6 +187,7 @@ impl<const D: usize> Sph<D> {
             + cap(&self.deriv)
             + cap(&self.vgrad)
             + self.lists.list.heap_bytes()
+            + self.multi.as_ref().map_or(0, |m| m.masks.heap_bytes())
     }
 
     /// The stage list of a step.
@@ -190,15 +214,18 @@ impl<const D: usize> Sph<D> {
 
 /// `numerics.sph` with the defaults that depend on the scene (soil scenes: see
 /// `SphNumerics::resolve_defaults`).
-fn numerics<const D: usize>(scene: &Scene<D>) -> Result<SphNumerics, SceneError> {
+/// Also returns whether the scene set the artificial viscosity itself (multiphase scenes then
+/// use it for every phase; otherwise each phase takes its own default).
+fn numerics<const D: usize>(scene: &Scene<D>) -> Result<(SphNumerics, bool), SceneError> {
     let mut num = SphNumerics::from_value(&scene.numerics.sph, scene.file_label.as_str())?;
+    let alpha_set = num.artificial_viscosity.is_some();
     num.resolve_defaults(
         scene
             .materials
             .iter()
             .any(|m| Rheology::<D>::pressure_source(&m.law) == PressureSource::FullStress),
     );
-    Ok(num)
+    Ok((num, alpha_set))
 }
 
 fn require_material_and_particles<const D: usize>(
@@ -245,9 +272,10 @@ impl<const D: usize> Solver<D> for Sph<D> {
             let t0 = std::time::Instant::now();
             match self.plan.stages[k] {
                 Stage::Bin => self.bin(dt),
+                Stage::PorePressure => self.pore_pressure(),
                 Stage::Pressure => self.pressure(),
                 Stage::ArtificialStress => self.artificial_stress(),
-                Stage::Interact { grad } => self.interact(grad, dt),
+                Stage::Interact { grad } | Stage::InteractMulti { grad } => self.interact(grad, dt),
                 Stage::Predict => self.predict(dt),
                 Stage::Constitutive => self.constitutive(dt),
                 Stage::Correct => self.correct(dt),
