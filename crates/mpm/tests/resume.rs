@@ -4,7 +4,8 @@
 //! summary's physics). Reference: the uninterrupted run itself; tolerance: none (bit for
 //! bit). Over the solver's paths: a Drucker–Prager collapse (plastic state, friction
 //! boundary, FLIP/PIC, reorder cadence 3), a Bingham slump with APIC (affine column, EOS
-//! law) and a 3D elastoplastic block; k early, between output times and near the end.
+//! law), a 3D elastoplastic block and a saturated sand wedge under water (two-phase, wave
+//! probes); k early, between output times and near the end.
 
 mod common;
 use common::*;
@@ -62,4 +63,30 @@ fn a_3d_plastic_block_resumes_bit_for_bit() {
       "end_time": 0.05, "output": {"interval": 0.025}
     }"#;
     check(scene3(json), &[1, 30], "block3");
+}
+
+/// A saturated Mohr–Coulomb sand wedge collapsing under a free surface (soil and water, pore
+/// pressure, wave probes: gauges, a free-surface profile between output times).
+const SUBMERGED_WEDGE: &str = r#"{
+  "name": "wedge", "dimension": 2, "gravity": [0.0, -9.81], "dp": DP,
+  "domain": {"min": [-0.05, -0.05], "max": [0.65, 0.4]},
+  "materials": {
+    "water": {"density": 1000.0, "rheology": {"law": "newtonian", "viscosity": 0.001}},
+    "sand": {"density": 2000.0, "pore_water": {"porosity": 0.4, "hydraulic_conductivity": 1e-4},
+             "rheology": {"law": "mohr_coulomb", "young_modulus": 2e6, "poisson_ratio": 0.3,
+                          "cohesion": 0.0, "friction_angle": 30.0}}
+  },
+  "bodies": [{"shape": {"triangle": {"vertices": [[0.0, 0.0], [0.2, 0.0], [0.0, 0.2]]}}, "material": "sand", "phase": "soil"}],
+  "water": {"material": "water", "level": 0.25, "region": {"min": [0.0, 0.0], "max": [0.6, 0.35]}},
+  "boundaries": [{"geometry": {"container": {"min": [0.0, 0.0], "max": [0.6, 0.35], "open_top": true}}}],
+  "end_time": END, "output": {"interval": 0.02},
+  "probes": {"materials": ["sand"], "gauges": [{"name": "g", "position": [0.3]}],
+             "free_surface": {"times": [0.03], "bin": 0.02}}
+}"#;
+
+#[test]
+fn a_submerged_soil_and_water_scene_resumes_bit_for_bit() {
+    const STOPS: [u64; 3] = [1, 45, 150];
+    let json = SUBMERGED_WEDGE.replace("DP", "0.01").replace("END", "0.06");
+    check(scene2(&json), &STOPS, "wedge");
 }
