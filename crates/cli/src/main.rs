@@ -179,4 +179,7 @@ fn list_cases() {
                 .unwrap_or("landslide-benchmarks costs")
         );
     }
+    if let Some(when) = costs["measured"].as_str() {
+        say!("measured: {when}");
+    }
 }
