@@ -5,6 +5,7 @@ use crate::records::RunRecord;
 use crate::report::runs_of;
 use landslide_report::plotting::register_font;
 use landslide_report::reference::{rel_error, Reference};
+use plotters::coord::combinators::BindKeyPoints;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -53,6 +54,24 @@ fn tick(v: f64) -> String {
     }
 }
 
+/// Tick values of a log axis over `[lo, hi]`: 1, 2 and 5 times every power of ten, so every
+/// decade and the values between carry a labelled tick.
+pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    if !(lo > 0.0 && hi > lo) {
+        return Vec::new();
+    }
+    let mut ticks = Vec::new();
+    for k in lo.log10().floor() as i32..=hi.log10().ceil() as i32 {
+        for m in [1.0, 2.0, 5.0] {
+            let v = m * 10f64.powi(k);
+            if v >= lo && v <= hi {
+                ticks.push(v);
+            }
+        }
+    }
+    ticks
+}
+
 /// Draw the error-versus-wall-time plot; returns `Ok(false)` (nothing written) when no
 /// method has a plottable point.
 pub fn error_vs_time(
@@ -93,7 +112,10 @@ pub fn error_vs_time(
         .margin(15)
         .x_label_area_size(50)
         .y_label_area_size(80)
-        .build_cartesian_2d((t0..t1).log_scale(), (e0..e1).log_scale())
+        .build_cartesian_2d(
+            (t0..t1).log_scale().with_key_points(log_ticks(t0, t1)),
+            (e0..e1).log_scale().with_key_points(log_ticks(e0, e1)),
+        )
         .map_err(|e| err(e.to_string()))?;
     chart
         .configure_mesh()
@@ -126,7 +148,7 @@ pub fn error_vs_time(
                 colour.stroke_width(2),
             ))
             .map_err(|e| err(e.to_string()))?
-            .label(method.as_str())
+            .label(method.to_uppercase())
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
             });
@@ -138,7 +160,11 @@ pub fn error_vs_time(
             .map_err(|e| err(e.to_string()))?;
         chart
             .draw_series(pts.iter().map(|&(t, e, dp)| {
-                Text::new(format!(" dp {dp}"), (t, e), ("sans-serif", 14).into_font())
+                Text::new(
+                    format!(" dp {dp} m"),
+                    (t, e),
+                    ("sans-serif", 14).into_font(),
+                )
             }))
             .map_err(|e| err(e.to_string()))?;
     }
@@ -157,6 +183,14 @@ pub fn error_vs_time(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn log_ticks_label_every_decade_and_between() {
+        assert_eq!(log_ticks(0.03, 0.6), vec![0.05, 0.1, 0.2, 0.5]);
+        let t = log_ticks(1.5, 400.0);
+        assert_eq!(t.len(), 7, "{t:?}"); // 2, 5, 10, 20, 50, 100, 200
+        assert!(log_ticks(0.0, 1.0).is_empty());
+    }
     use crate::records::{RunStatus, Summary};
     use landslide_report::reference::RefMetric;
 

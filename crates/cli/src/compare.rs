@@ -17,8 +17,9 @@
 //! The reference is `--reference FILE`, else `benchmarks/reference/<scene>.json` for the
 //! scene named in the first run's `summary.json` that has one.
 
-use crate::figures::{self, Curve, Panel};
+use crate::figures::{self, Band, Curve, Panel, Projection, SnapshotPanel};
 use crate::numfmt::sig_opt;
+use crate::outline::{footprint_edges, Outline};
 use crate::plot::Particles;
 use crate::reference::{find_reference, rel_error, RefMetric, Reference};
 use crate::CliError;
@@ -27,6 +28,7 @@ use landslide_core::output::series::Series;
 use landslide_core::output::summary::{ProbeResult, RunSummary};
 use landslide_core::output::vtk::{read_snapshot, Collection};
 use landslide_core::output::RunFolder;
+use plotters::style::RGBColor;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -52,6 +54,8 @@ pub struct RunData {
     pub deposit: Option<Series>,
     /// The last snapshot and the file it came from.
     pub snapshot: Option<(PathBuf, Particles)>,
+    /// 3D runs: the first snapshot (the source's footprint in the plan view).
+    pub first: Option<Particles>,
 }
 
 fn input<E: std::fmt::Display>(e: E) -> CliError {
@@ -61,9 +65,20 @@ fn input<E: std::fmt::Display>(e: E) -> CliError {
 /// The last snapshot of a run folder: the last entry of `snapshots.pvd`, else the last
 /// `vtk/snapshot_*.vtu` by name.
 fn last_snapshot(folder: &RunFolder) -> Result<Option<PathBuf>, CliError> {
+    snapshot_at(folder, false)
+}
+
+/// The first (`first`) or last snapshot of a run folder, by `snapshots.pvd`, else by the
+/// names of `vtk/snapshot_*.vtu`.
+fn snapshot_at(folder: &RunFolder, first: bool) -> Result<Option<PathBuf>, CliError> {
     if folder.pvd().is_file() {
         let entries = Collection::read(folder.pvd()).map_err(input)?;
-        if let Some((_, file)) = entries.last() {
+        let entry = if first {
+            entries.first()
+        } else {
+            entries.last()
+        };
+        if let Some((_, file)) = entry {
             return Ok(Some(file.clone()));
         }
     }
@@ -81,7 +96,11 @@ fn last_snapshot(folder: &RunFolder) -> Result<Option<PathBuf>, CliError> {
         })
         .collect();
     files.sort();
-    Ok(files.pop())
+    Ok(if first {
+        files.into_iter().next()
+    } else {
+        files.pop()
+    })
 }
 
 impl RunData {
@@ -109,17 +128,24 @@ impl RunData {
             }
             None => None,
         };
-        let name = dir
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| dir.display().to_string());
+        let first = match (summary.dimension, snapshot_at(&folder, true)?) {
+            (3, Some(file)) => {
+                let snap = read_snapshot(&file).map_err(input)?;
+                Some(
+                    Particles::from_snapshot(&snap, 3)
+                        .map_err(|e| CliError::Input(format!("{}: {e}", file.display())))?,
+                )
+            }
+            _ => None,
+        };
         Ok(Self {
             dir: dir.to_path_buf(),
-            label: name,
+            label: run_label(&summary),
             summary,
             series,
             deposit,
             snapshot,
+            first,
         })
     }
 
@@ -170,14 +196,90 @@ fn pct(v: Option<f64>) -> String {
     }
 }
 
-/// Give runs with the same folder name distinct labels (the path as given).
+/// A run as a reader names it: method and particle spacing, "SPH dp 1.75 m".
+pub fn run_label(s: &RunSummary) -> String {
+    format!(
+        "{} dp {} m",
+        s.method.to_uppercase(),
+        landslide_core::scene::compact_number(s.dp_m)
+    )
+}
+
+/// Give runs with the same method and dp distinct labels (the folder name added).
 fn unique_labels(runs: &mut [RunData]) {
     let names: Vec<String> = runs.iter().map(|r| r.label.clone()).collect();
     for r in runs.iter_mut() {
         if names.iter().filter(|n| **n == r.label).count() > 1 {
-            r.label = r.dir.display().to_string();
+            let folder = r.dir.file_name().map_or_else(
+                || r.dir.display().to_string(),
+                |n| n.to_string_lossy().into(),
+            );
+            r.label = format!("{} ({folder})", r.label);
         }
     }
+}
+
+/// The figure title: scene, methods and spacings, short enough to fit the image.
+fn title(runs: &[RunData]) -> String {
+    let mut methods: Vec<String> = Vec::new();
+    let mut dps: Vec<f64> = Vec::new();
+    for r in runs {
+        let m = r.summary.method.to_uppercase();
+        if !methods.contains(&m) {
+            methods.push(m);
+        }
+        if !dps.contains(&r.summary.dp_m) {
+            dps.push(r.summary.dp_m);
+        }
+    }
+    dps.sort_by(f64::total_cmp);
+    let dps: Vec<String> = dps
+        .iter()
+        .map(|d| landslide_core::scene::compact_number(*d))
+        .collect();
+    format!(
+        "{}: {}, dp {} m",
+        runs[0].summary.scene,
+        methods.join(" and "),
+        dps.join(", ")
+    )
+}
+
+/// Curve colours: one hue per method (SPH blue, MPM red, others green), darker for finer
+/// spacing, so a reader finds a method and a resolution at a glance.
+fn run_colours(runs: &[RunData]) -> Vec<RGBColor> {
+    const SHADES: [[RGBColor; 3]; 3] = [
+        [
+            RGBColor(8, 48, 107),
+            RGBColor(33, 113, 181),
+            RGBColor(107, 174, 214),
+        ],
+        [
+            RGBColor(103, 0, 13),
+            RGBColor(203, 24, 29),
+            RGBColor(251, 106, 74),
+        ],
+        [
+            RGBColor(0, 68, 27),
+            RGBColor(35, 139, 69),
+            RGBColor(116, 196, 118),
+        ],
+    ];
+    runs.iter()
+        .map(|r| {
+            let hue = match r.summary.method.as_str() {
+                "sph" => 0,
+                "mpm" => 1,
+                _ => 2,
+            };
+            // Rank among the runs of the same method by dp (0 = finest).
+            let rank = runs
+                .iter()
+                .filter(|o| o.summary.method == r.summary.method && o.summary.dp_m < r.summary.dp_m)
+                .count();
+            SHADES[hue][rank.min(2)]
+        })
+        .collect()
 }
 
 /// The markdown of the comparison.
@@ -213,7 +315,7 @@ pub fn markdown(runs: &[RunData], reference: Option<&Reference>, pngs: &[String]
     }
     md.push_str("| metric | field | paper simulation |");
     for r in runs {
-        let _ = write!(md, " {} ({}) | error |", r.label, r.summary.method);
+        let _ = write!(md, " {} | error |", r.label);
     }
     md.push('\n');
     md.push_str(&"|---".repeat(3 + 2 * runs.len()));
@@ -306,27 +408,56 @@ pub fn markdown(runs: &[RunData], reference: Option<&Reference>, pngs: &[String]
     md
 }
 
+/// Published points worth marking: a start from rest (t = 0, value 0) is the initial
+/// condition, not a published result.
+fn published(
+    reference: Option<&Reference>,
+    f: fn(&crate::reference::RefPoint) -> Option<f64>,
+) -> Option<(String, Vec<(f64, f64)>)> {
+    let r = reference?;
+    let points: Vec<(f64, f64)> = r
+        .series
+        .iter()
+        .filter_map(|p| Some((p.time_s, f(p)?)))
+        .filter(|&(t, v)| !(t == 0.0 && v == 0.0))
+        .collect();
+    (!points.is_empty()).then(|| ("paper's simulation".to_string(), points))
+}
+
+/// The field value of a metric as a band of the comparison's tolerance.
+fn field_band(
+    reference: Option<&Reference>,
+    metric: &str,
+    what: &str,
+    tolerance: f64,
+) -> Vec<Band> {
+    reference
+        .and_then(|r| r.metrics.get(metric))
+        .and_then(|m| m.field)
+        .map(|v| Band {
+            label: format!(
+                "field {what} {} ± {:.0} %",
+                landslide_core::scene::compact_number(v),
+                100.0 * tolerance
+            ),
+            value: v,
+            relative_half_width: tolerance,
+        })
+        .into_iter()
+        .collect()
+}
+
 fn series_panels(runs: &[RunData], reference: Option<&Reference>) -> Vec<Panel> {
+    let colours = run_colours(runs);
     let curve = |k: usize, r: &RunData, col: &str| {
         let t = r.series.column("time_s").unwrap_or_default();
         let v = r.series.column(col).unwrap_or_default();
         Curve {
-            label: format!("{} ({})", r.label, r.summary.method),
-            colour: k,
+            label: r.label.clone(),
+            colour: colours[k],
             points: t.into_iter().zip(v).collect(),
             pale: false,
         }
-    };
-    let marks = |f: fn(&crate::reference::RefPoint) -> Option<f64>| {
-        reference.map(|r| {
-            (
-                "published".to_string(),
-                r.series
-                    .iter()
-                    .filter_map(|p| Some((p.time_s, f(p)?)))
-                    .collect::<Vec<_>>(),
-            )
-        })
     };
     vec![
         Panel {
@@ -338,7 +469,9 @@ fn series_panels(runs: &[RunData], reference: Option<&Reference>) -> Vec<Panel> 
                 .enumerate()
                 .map(|(k, r)| curve(k, r, "runout_m"))
                 .collect(),
-            marks: marks(|p| p.runout_m),
+            marks: published(reference, |p| p.runout_m),
+            // The suite's runout tolerance (benchmarks: runout 10 %, peak speed 15 %).
+            bands: field_band(reference, "runout_m", "runout", 0.10),
         },
         Panel {
             title: "Mean speed of the sliding mass (mass-weighted)".into(),
@@ -349,12 +482,14 @@ fn series_panels(runs: &[RunData], reference: Option<&Reference>) -> Vec<Panel> 
                 .enumerate()
                 .map(|(k, r)| curve(k, r, "mean_speed_m_s"))
                 .collect(),
-            marks: marks(|p| p.speed_m_s),
+            marks: published(reference, |p| p.speed_m_s),
+            bands: field_band(reference, "peak_speed_m_s", "peak speed", 0.15),
         },
     ]
 }
 
 fn deposit_panel(runs: &[RunData]) -> Option<Panel> {
+    let colours = run_colours(runs);
     let mut curves = Vec::new();
     for (k, r) in runs.iter().enumerate() {
         let Some(d) = &r.deposit else { continue };
@@ -365,16 +500,15 @@ fn deposit_panel(runs: &[RunData]) -> Option<Panel> {
         ) else {
             continue;
         };
-        let name = format!("{} ({})", r.label, r.summary.method);
         curves.push(Curve {
-            label: format!("{name} initial"),
-            colour: k,
+            label: format!("{} initial", r.label),
+            colour: colours[k],
             points: s.iter().copied().zip(i).collect(),
             pale: true,
         });
         curves.push(Curve {
-            label: format!("{name} final"),
-            colour: k,
+            label: format!("{} final", r.label),
+            colour: colours[k],
             points: s.into_iter().zip(f).collect(),
             pale: false,
         });
@@ -385,7 +519,63 @@ fn deposit_panel(runs: &[RunData]) -> Option<Panel> {
         y_label: "elevation (m)".into(),
         curves,
         marks: None,
+        bands: Vec::new(),
     })
+}
+
+/// One snapshot panel per run: its last state (or, `first`, its first), the scene's walls.
+fn snapshot_panels(runs: &[RunData], with_source: bool) -> Result<Vec<SnapshotPanel>, CliError> {
+    runs.iter()
+        .map(|r| {
+            let particles = r.snapshot.as_ref().map(|(_, p)| p.clone());
+            let section = particles.as_ref().map_or(0.0, Particles::section_y);
+            let outline = match Outline::of_run(&r.dir, section) {
+                Ok(o) => o,
+                Err(e) => {
+                    eprintln!(
+                        "note: {}: the scene does not load ({e}); walls drawn from particles",
+                        r.dir.display()
+                    );
+                    None
+                }
+            };
+            // The scene's soil bodies from above, else the first snapshot's footprint (at
+            // 2 dp, so a thin layer on a slope is not broken into strips).
+            let source = with_source
+                .then(|| match &outline {
+                    Some(o) if !o.source_plan.is_empty() => Some(o.source_plan.clone()),
+                    _ => r.first.as_ref().map(|p| {
+                        let pts: Vec<(f64, f64)> = (0..p.points.len())
+                            .filter(|&i| p.moving[i])
+                            .map(|i| (p.points[i][0], p.points[i][1]))
+                            .collect();
+                        footprint_edges(&pts, 2.0 * r.summary.dp_m)
+                            .iter()
+                            .map(|e| e.to_vec())
+                            .collect()
+                    }),
+                })
+                .flatten();
+            // A 3D side view says where its terrain line was cut.
+            let cut = match (&outline, with_source) {
+                (
+                    Some(Outline {
+                        section_y: Some(y), ..
+                    }),
+                    false,
+                ) => {
+                    format!(", terrain at y = {y:.0} m")
+                }
+                _ => String::new(),
+            };
+            Ok(SnapshotPanel {
+                label: format!("{}, t = {:.1} s{cut}", r.label, r.summary.simulated_time_s),
+                particles,
+                outline,
+                source,
+            })
+        })
+        .collect()
 }
 
 pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
@@ -418,14 +608,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
     });
     std::fs::create_dir_all(&out)
         .map_err(|e| CliError::Output(format!("{}: {e}", out.display())))?;
-    let title = format!(
-        "{}: {}",
-        runs[0].summary.scene,
-        runs.iter()
-            .map(|r| format!("{} ({})", r.label, r.summary.method))
-            .collect::<Vec<_>>()
-            .join(" vs ")
-    );
+    let title = title(&runs);
     let mut pngs = Vec::new();
     let png = "compare_series.png";
     figures::lines(
@@ -441,29 +624,32 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
         pngs.push(png.to_string());
     }
     if runs.iter().any(|r| r.snapshot.is_some()) {
-        let png = "compare_snapshots.png";
-        let panels: Vec<(String, Option<Particles>)> = runs
-            .iter()
-            .map(|r| {
-                let t = r.summary.simulated_time_s;
-                (
-                    format!("{} ({}), t = {t:.3} s", r.label, r.summary.method),
-                    r.snapshot.as_ref().map(|(_, p)| p.clone()),
-                )
-            })
-            .collect();
         let dp = runs
             .iter()
             .map(|r| r.summary.dp_m)
             .fold(f64::INFINITY, f64::min);
+        let png = "compare_snapshots.png";
         figures::snapshots_side_by_side(
-            &panels,
+            &snapshot_panels(&runs, false)?,
+            Projection::Side,
             dp,
             &format!("{title}: last state"),
             &out.join(png),
         )
         .map_err(CliError::Output)?;
         pngs.push(png.to_string());
+        if runs.iter().any(|r| r.summary.dimension == 3) {
+            let png = "compare_plan.png";
+            figures::snapshots_side_by_side(
+                &snapshot_panels(&runs, true)?,
+                Projection::Plan,
+                dp,
+                &format!("{title}: deposit from above"),
+                &out.join(png),
+            )
+            .map_err(CliError::Output)?;
+            pngs.push(png.to_string());
+        }
     }
     let md = markdown(&runs, reference.as_ref(), &pngs);
     let md_path = out.join("compare.md");

@@ -2,10 +2,13 @@
 //! drawn with plotters and the bundled DejaVu Sans font, like [`crate::plot`]:
 //!
 //! * [`lines`]: curves of every run on shared axes, with published points marked;
-//! * [`snapshots_side_by_side`]: final particle states on common axes and one speed scale;
+//! * [`snapshots_side_by_side`]: final particle states on common axes and one colour scale,
+//!   from the side or (3D) from above, with the scenes' walls and terrain as lines;
 //! * [`grouped_bars`]: one bar per factor and series (ours, the paper's).
 
-use crate::plot::{colour_bar, err, finite_range, padded, register_font, viridis, Particles};
+use crate::outline::Outline;
+use crate::plot::{colour_bar, err, finite_range, padded, register_font, Particles};
+use crate::scatter::{self, Colouring, View};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -24,12 +27,21 @@ pub fn colour(k: usize) -> RGBColor {
     COLOURS[k % COLOURS.len()]
 }
 
-/// One curve: label, colour index, points; `dashed` draws it thin and pale (e.g. an initial profile).
+/// One curve: label, colour, points; `pale` draws it thin and pale (e.g. an initial profile).
 pub struct Curve {
     pub label: String,
-    pub colour: usize,
+    pub colour: RGBColor,
     pub points: Vec<(f64, f64)>,
     pub pale: bool,
+}
+
+/// A published value that holds at every time (a field measurement), drawn as a line with
+/// a shaded band of the comparison's tolerance around it.
+pub struct Band {
+    pub label: String,
+    pub value: f64,
+    /// Half the band's width as a fraction of `value`.
+    pub relative_half_width: f64,
 }
 
 /// One panel of [`lines`].
@@ -38,8 +50,10 @@ pub struct Panel {
     pub x_label: String,
     pub y_label: String,
     pub curves: Vec<Curve>,
-    /// Published points, drawn as black crosses: (label, points).
+    /// Published points, drawn as black crosses where they apply: (label, points).
     pub marks: Option<(String, Vec<(f64, f64)>)>,
+    /// Published values that hold at every time.
+    pub bands: Vec<Band>,
 }
 
 fn draw_panel(
@@ -58,7 +72,11 @@ fn draw_panel(
         .curves
         .iter()
         .flat_map(|c| c.points.iter().map(|q| q.1))
-        .chain(p.marks.iter().flat_map(|(_, m)| m.iter().map(|q| q.1)));
+        .chain(p.marks.iter().flat_map(|(_, m)| m.iter().map(|q| q.1)))
+        .chain(p.bands.iter().flat_map(|b| {
+            let w = b.relative_half_width * b.value.abs();
+            [b.value - w, b.value + w]
+        }));
     let y = padded(finite_range(ys).unwrap_or((0.0, 1.0)));
     let mut chart = ChartBuilder::on(area)
         .caption(&p.title, ("sans-serif", 22))
@@ -75,8 +93,33 @@ fn draw_panel(
         .axis_desc_style(("sans-serif", 16))
         .draw()
         .map_err(err(path))?;
+    for b in &p.bands {
+        let w = b.relative_half_width * b.value.abs();
+        let grey = RGBColor(120, 120, 120);
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(x0, b.value - w), (x1, b.value + w)],
+                grey.mix(0.18).filled(),
+            )))
+            .map_err(err(path))?;
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(x0, b.value), (x1, b.value)],
+                10,
+                6,
+                BLACK.stroke_width(2),
+            ))
+            .map_err(err(path))?
+            .label(b.label.as_str())
+            .legend(|(x, y)| {
+                Rectangle::new(
+                    [(x, y - 5), (x + 20, y + 5)],
+                    RGBColor(120, 120, 120).mix(0.3).filled(),
+                )
+            });
+    }
     for c in &p.curves {
-        let col = colour(c.colour);
+        let col = c.colour;
         let style = if c.pale {
             col.mix(0.45).stroke_width(1)
         } else {
@@ -123,10 +166,30 @@ fn draw_panel(
         .label_font(("sans-serif", 15))
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(legend_corner(p, (x0, x1), y))
         .draw()
         .map_err(err(path))?;
     Ok(())
+}
+
+/// The upper corner whose third of the panel the curves and marks reach least high, so the legend
+/// covers as little of them as possible (a runout rises to the right, a speed peaks early).
+fn legend_corner(p: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> SeriesLabelPosition {
+    let third = (x1 - x0) / 3.0;
+    let highest = |lo: f64, hi: f64| {
+        p.curves
+            .iter()
+            .flat_map(|c| c.points.iter())
+            .chain(p.marks.iter().flat_map(|(_, m)| m.iter()))
+            .filter(|q| q.0 >= lo && q.0 <= hi && q.1.is_finite())
+            .map(|q| (q.1 - y0) / (y1 - y0))
+            .fold(0.0, f64::max)
+    };
+    if highest(x1 - third, x1) < highest(x0, x0 + third) {
+        SeriesLabelPosition::UpperRight
+    } else {
+        SeriesLabelPosition::UpperLeft
+    }
 }
 
 /// Panels stacked vertically, one PNG.
@@ -148,66 +211,146 @@ fn lines_to(panels: &[Panel], title: &str, path: &Path) -> Result<(), String> {
     Ok(())
 }
 
-/// Largest number of particles drawn per panel (a regular stride thins larger runs).
-const MAX_DRAWN: usize = 200_000;
+/// One run's panel of [`snapshots_side_by_side`].
+pub struct SnapshotPanel {
+    pub label: String,
+    /// `None`: the run folder has no snapshot.
+    pub particles: Option<Particles>,
+    /// The run's scene walls, terrain and water level (from its `scene.json`).
+    pub outline: Option<Outline>,
+    /// Plan views: the source's outline (polylines).
+    pub source: Option<Vec<Vec<(f64, f64)>>>,
+}
 
-/// Final states side by side: one panel per run (`None` = the run folder has no snapshot),
-/// common axes and one speed colour scale so the panels compare directly. 3D runs are shown
-/// as a side view (x–z).
+/// Which view of the runs [`snapshots_side_by_side`] draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Projection {
+    /// x against the vertical (2D as it is, 3D from the side), coloured by speed.
+    Side,
+    /// 3D from above (x–y) over the terrain contours, coloured by height above the terrain.
+    Plan,
+}
+
+/// States side by side: one panel per run, common axes and one colour scale so the panels
+/// compare directly.
 pub fn snapshots_side_by_side(
-    runs: &[(String, Option<Particles>)],
+    runs: &[SnapshotPanel],
+    projection: Projection,
     dp: f64,
     title: &str,
     path: &Path,
 ) -> Result<(), String> {
-    crate::plot::atomic_png(path, |tmp| snapshots_side_by_side_to(runs, dp, title, tmp))
+    crate::plot::atomic_png(path, |tmp| {
+        snapshots_side_by_side_to(runs, projection, dp, title, tmp)
+    })
 }
 
-/// Final states side by side: one panel per run (`None` = the run folder has no snapshot),
-/// common axes and one speed colour scale so the panels compare directly. 3D runs are shown
-/// as a side view (x–z).
 fn snapshots_side_by_side_to(
-    runs: &[(String, Option<Particles>)],
+    runs: &[SnapshotPanel],
+    projection: Projection,
     dp: f64,
     title: &str,
     path: &Path,
 ) -> Result<(), String> {
     register_font()?;
-    let b_axis = |p: &Particles| if p.dimension == 3 { 2 } else { 1 };
-    let all = || runs.iter().filter_map(|(_, p)| p.as_ref());
+    let axes_of = |p: &Particles| match (projection, p.dimension) {
+        (Projection::Plan, _) => (0, 1),
+        (Projection::Side, 3) => (0, 2),
+        (Projection::Side, _) => (0, 1),
+    };
+    let all = || runs.iter().filter_map(|r| r.particles.as_ref());
+    // Side views also span the drawn walls and terrain; plan views the moving mass.
+    let side_lines = || {
+        runs.iter()
+            .filter(|_| projection == Projection::Side)
+            .filter_map(|r| r.outline.as_ref())
+            .flat_map(|o| o.side.iter().flatten().copied())
+    };
+    let shown = |p: &Particles, i: usize| projection == Projection::Side || p.moving[i];
+    let sources = || {
+        runs.iter()
+            .filter_map(|r| r.source.as_ref())
+            .flat_map(|s| s.iter().flatten().copied())
+    };
     let xr = padded(
-        finite_range(all().flat_map(|p| p.points.iter().map(|q| q[0]))).unwrap_or((0.0, 1.0)),
-    );
-    let yr = padded(
-        finite_range(all().flat_map(|p| {
-            let b = b_axis(p);
-            p.points.iter().map(move |q| q[b])
-        }))
+        finite_range(
+            all()
+                .flat_map(|p| {
+                    (0..p.points.len())
+                        .filter(|&i| shown(p, i))
+                        .map(|i| p.points[i][0])
+                })
+                .chain(side_lines().map(|q| q.0))
+                .chain(sources().map(|q| q.0)),
+        )
         .unwrap_or((0.0, 1.0)),
     );
-    let v_max = finite_range(all().flat_map(|p| {
-        p.speed
-            .iter()
-            .zip(&p.moving)
-            .filter(|(_, m)| **m)
-            .map(|(s, _)| *s)
-    }))
-    .map(|(_, hi)| hi)
-    .filter(|v| *v > 0.0)
-    .unwrap_or(1.0);
+    let yr = padded(
+        finite_range(
+            all()
+                .flat_map(|p| {
+                    let b = axes_of(p).1;
+                    (0..p.points.len())
+                        .filter(|&i| shown(p, i))
+                        .map(move |i| p.points[i][b])
+                })
+                .chain(side_lines().map(|q| q.1))
+                .chain(sources().map(|q| q.1)),
+        )
+        .unwrap_or((0.0, 1.0)),
+    );
     let n = runs.len().max(1) as u32;
     let panel_w: u32 = if n > 2 { 600 } else { 800 };
     let plot_h =
         (f64::from(panel_w - 100) * (yr.1 - yr.0) / (xr.1 - xr.0)).clamp(250.0, 800.0) as u32 + 110;
+    let px_per_m = f64::from(panel_w - 100) / (xr.1 - xr.0);
+    let radius = (0.5 * dp * px_per_m).round().clamp(1.0, 5.0) as i32;
+    let terrain = runs
+        .iter()
+        .any(|r| r.outline.as_ref().is_some_and(|o| o.terrain.is_some()));
+    let views: Vec<Option<View<'_>>> = runs
+        .iter()
+        .map(|r| {
+            r.particles.as_ref().map(|p| View {
+                particles: p,
+                axes: axes_of(p),
+                outline: r.outline.as_ref(),
+                source: r.source.as_deref(),
+                colouring: if projection == Projection::Plan && terrain {
+                    Colouring::AboveTerrain(1.0)
+                } else {
+                    Colouring::Speed(1.0)
+                },
+                radius,
+            })
+        })
+        .collect();
+    let top = scatter::common_max(&views.iter().flatten().map(View::clone).collect::<Vec<_>>());
+    let views: Vec<Option<View<'_>>> = views
+        .into_iter()
+        .map(|v| {
+            v.map(|v| View {
+                colouring: match v.colouring {
+                    Colouring::Speed(_) => Colouring::Speed(top),
+                    Colouring::AboveTerrain(_) => Colouring::AboveTerrain(top),
+                },
+                ..v
+            })
+        })
+        .collect();
     let root = BitMapBackend::new(path, (panel_w * n + 150, plot_h + 50)).into_drawing_area();
     root.fill(&WHITE).map_err(err(path))?;
     let root = root.titled(title, ("sans-serif", 26)).map_err(err(path))?;
     let (panels, bar) = root.split_horizontally(panel_w * n);
     let names = ["x (m)", "y (m)", "z (m)"];
-    for (area, (label, p)) in panels.split_evenly((1, n as usize)).iter().zip(runs) {
-        let b = p.as_ref().map_or(1, b_axis);
+    for (area, (run, view)) in panels
+        .split_evenly((1, n as usize))
+        .iter()
+        .zip(runs.iter().zip(&views))
+    {
+        let b = view.as_ref().map_or(1, |v| v.axes.1);
         let mut chart = ChartBuilder::on(area)
-            .caption(label, ("sans-serif", 20))
+            .caption(&run.label, ("sans-serif", 20))
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(70)
@@ -222,7 +365,7 @@ fn snapshots_side_by_side_to(
             .axis_desc_style(("sans-serif", 15))
             .draw()
             .map_err(err(path))?;
-        let Some(p) = p else {
+        let Some(view) = view else {
             chart
                 .draw_series(std::iter::once(Text::new(
                     "no VTK snapshot in this run folder",
@@ -232,36 +375,17 @@ fn snapshots_side_by_side_to(
                 .map_err(err(path))?;
             continue;
         };
-        let px_per_m = f64::from(panel_w - 100) / (xr.1 - xr.0);
-        let r = (0.5 * dp * px_per_m).round().clamp(1.0, 5.0) as i32;
-        let stride = p.points.len().div_ceil(MAX_DRAWN).max(1);
-        let ok = |i: &usize| p.points[*i][0].is_finite() && p.points[*i][b].is_finite();
-        let grey = RGBColor(170, 170, 170);
-        chart
-            .draw_series(
-                (0..p.points.len())
-                    .step_by(stride)
-                    .filter(|i| !p.moving[*i] && ok(i))
-                    .map(|i| Circle::new((p.points[i][0], p.points[i][b]), r, grey.filled())),
-            )
-            .map_err(err(path))?;
-        // Slow particles first so the fast front stays visible.
-        let mut order: Vec<usize> = (0..p.points.len())
-            .step_by(stride)
-            .filter(|i| p.moving[*i] && ok(i))
-            .collect();
-        order.sort_by(|&i, &j| p.speed[i].total_cmp(&p.speed[j]));
-        chart
-            .draw_series(order.into_iter().map(|i| {
-                Circle::new(
-                    (p.points[i][0], p.points[i][b]),
-                    r,
-                    viridis(p.speed[i] / v_max).filled(),
-                )
-            }))
-            .map_err(err(path))?;
+        scatter::draw(&mut chart, view, path)?;
+        if view.has_legend() {
+            scatter::legend(&mut chart, path)?;
+        }
     }
-    colour_bar(&bar, v_max, path)?;
+    let caption = views
+        .iter()
+        .flatten()
+        .next()
+        .map_or("speed (m/s)", |v| v.colouring.caption());
+    colour_bar(&bar, top, caption, path)?;
     root.present().map_err(err(path))?;
     Ok(())
 }

@@ -24,10 +24,12 @@ mod compare;
 mod figures;
 mod interrupt;
 mod numfmt;
+mod outline;
 mod plot;
 mod progress;
 mod reference;
 mod run;
+mod scatter;
 mod sweep;
 
 use clap::{Parser, Subcommand};

@@ -6,6 +6,8 @@
 //! * `snapshot.png`: the last state, particles coloured by speed (viridis scale, walls in
 //!   grey); 2D as x–y, 3D as a side view (x–z) above a plan view (x–y).
 
+use crate::outline::Outline;
+use crate::scatter::{self, Colouring, View};
 use landslide_core::output::series::Series;
 use landslide_core::output::vtk::Snapshot;
 use landslide_core::ParticleStore;
@@ -34,12 +36,14 @@ pub(crate) fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> String + '
     move |e| format!("{}: cannot draw: {e}", path.display())
 }
 
-/// Particles to draw: coordinates (z = 0 in 2D), speed, and whether each one moves.
+/// Particles to draw: coordinates (z = 0 in 2D), speed, phase (the VTK codes: 0 soil,
+/// 1 water, 2 boundary, 3 rigid) and whether each one moves (soil or water).
 #[derive(Clone, Debug, Default)]
 pub struct Particles {
     pub dimension: usize,
     pub points: Vec<[f64; 3]>,
     pub speed: Vec<f64>,
+    pub phase: Vec<u8>,
     pub moving: Vec<bool>,
 }
 
@@ -60,7 +64,22 @@ impl Particles {
             dimension: D,
             points,
             speed: store.velocity.iter().map(|v| v.norm()).collect(),
+            phase: store.phase.iter().map(|&p| p as u8).collect(),
             moving: store.phase.iter().map(|p| p.is_fluid_or_soil()).collect(),
+        }
+    }
+
+    /// Where a 3D terrain is cut for a side view: the mean y of the moving particles (the
+    /// deposit's centre line), 0 when none move.
+    pub fn section_y(&self) -> f64 {
+        let ys: Vec<f64> = (0..self.points.len())
+            .filter(|&i| self.moving[i] && self.points[i][1].is_finite())
+            .map(|i| self.points[i][1])
+            .collect();
+        if ys.is_empty() {
+            0.0
+        } else {
+            ys.iter().sum::<f64>() / ys.len() as f64
         }
     }
 
@@ -80,17 +99,22 @@ impl Particles {
             }
         };
         // Phase 0 soil, 1 water (moving); 2 boundary, 3 rigid.
-        let moving = match snap.scalar("phase") {
-            Some(p) => p.iter().map(|&p| p < 1.5).collect(),
-            None => vec![true; n],
+        let phase: Vec<u8> = match snap.scalar("phase") {
+            Some(p) => p
+                .iter()
+                .map(|&p| p.round().clamp(0.0, 255.0) as u8)
+                .collect(),
+            None => vec![0; n],
         };
-        if speed.len() != n || moving.len() != n {
+        let moving = phase.iter().map(|&p| p <= 1).collect::<Vec<_>>();
+        if speed.len() != n || phase.len() != n {
             return Err("snapshot arrays do not match its point count".into());
         }
         Ok(Self {
             dimension,
             points: snap.points.clone(),
             speed,
+            phase,
             moving,
         })
     }
@@ -291,17 +315,16 @@ fn plot_series_to(
     Ok(())
 }
 
-/// Largest number of particles drawn (a regular stride thins larger runs).
-const MAX_DRAWN: usize = 300_000;
-
 /// One scatter view of the particles: axes `(a, b)` of the 3-vectors.
+#[allow(clippy::too_many_arguments)]
 fn scatter_view(
     area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
     p: &Particles,
     axes: (usize, usize),
     caption: &str,
     dp: f64,
-    v_max: f64,
+    colouring: Colouring,
+    outline: Option<&Outline>,
     path: &Path,
 ) -> Result<(), String> {
     let names = ["x (m)", "y (m)", "z (m)"];
@@ -326,38 +349,26 @@ fn scatter_view(
         .map_err(err(path))?;
     let (w, _) = area.dim_in_pixel();
     let px_per_m = (w as f64 - 100.0).max(1.0) / (xr.1 - xr.0);
-    let r = (0.5 * dp * px_per_m).round().clamp(1.0, 6.0) as i32;
-    let stride = p.points.len().div_ceil(MAX_DRAWN).max(1);
-    let pick = |moving: bool| {
-        (0..p.points.len()).step_by(stride).filter(move |&i| {
-            p.moving[i] == moving && p.points[i][a].is_finite() && p.points[i][b].is_finite()
-        })
+    let view = View {
+        particles: p,
+        axes,
+        outline,
+        source: None,
+        colouring,
+        radius: (0.5 * dp * px_per_m).round().clamp(1.0, 6.0) as i32,
     };
-    let grey = RGBColor(170, 170, 170);
-    chart
-        .draw_series(
-            pick(false).map(|i| Circle::new((p.points[i][a], p.points[i][b]), r, grey.filled())),
-        )
-        .map_err(err(path))?;
-    // Slow particles first so the fast front stays visible.
-    let mut order: Vec<usize> = pick(true).collect();
-    order.sort_by(|&i, &j| p.speed[i].total_cmp(&p.speed[j]));
-    chart
-        .draw_series(order.into_iter().map(|i| {
-            Circle::new(
-                (p.points[i][a], p.points[i][b]),
-                r,
-                viridis(p.speed[i] / v_max).filled(),
-            )
-        }))
-        .map_err(err(path))?;
+    scatter::draw(&mut chart, &view, path)?;
+    if view.has_legend() {
+        scatter::legend(&mut chart, path)?;
+    }
     Ok(())
 }
 
-/// Colour bar for speeds 0..v_max.
+/// Colour bar for values 0..v_max (speeds unless `caption` says otherwise).
 pub(crate) fn colour_bar(
     area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
     v_max: f64,
+    caption: &str,
     path: &Path,
 ) -> Result<(), String> {
     let mut chart = ChartBuilder::on(area)
@@ -365,7 +376,7 @@ pub(crate) fn colour_bar(
         .margin_bottom(40)
         .margin_left(10)
         .right_y_label_area_size(90)
-        .caption("speed (m/s)", ("sans-serif", 16))
+        .caption(caption, ("sans-serif", 16))
         .build_cartesian_2d(0.0..1.0, 0.0..v_max)
         .map_err(err(path))?;
     // Small or large speeds in scientific notation, so labels stay short.
@@ -398,13 +409,25 @@ pub(crate) fn colour_bar(
     Ok(())
 }
 
-/// Draw `snapshot.png`: particles coloured by speed.
-pub fn plot_snapshot(p: &Particles, title: &str, dp: f64, path: &Path) -> Result<(), String> {
-    crate::plot::atomic_png(path, |tmp| plot_snapshot_to(p, title, dp, tmp))
+/// Draw `snapshot.png`: particles coloured by speed, the scene's walls from `outline`.
+pub fn plot_snapshot(
+    p: &Particles,
+    outline: Option<&Outline>,
+    title: &str,
+    dp: f64,
+    path: &Path,
+) -> Result<(), String> {
+    crate::plot::atomic_png(path, |tmp| plot_snapshot_to(p, outline, title, dp, tmp))
 }
 
-/// Draw `snapshot.png`: particles coloured by speed.
-fn plot_snapshot_to(p: &Particles, title: &str, dp: f64, path: &Path) -> Result<(), String> {
+/// Draw `snapshot.png`: particles coloured by speed, the scene's walls from `outline`.
+fn plot_snapshot_to(
+    p: &Particles,
+    outline: Option<&Outline>,
+    title: &str,
+    dp: f64,
+    path: &Path,
+) -> Result<(), String> {
     register_font()?;
     let v_max = finite_range(
         p.speed
@@ -442,10 +465,23 @@ fn plot_snapshot_to(p: &Particles, title: &str, dp: f64, path: &Path) -> Result<
         } else {
             (rest.clone(), rest.clone())
         };
-        scatter_view(&this, p, *axes, caption, dp, v_max, path)?;
+        let caption = match outline.and_then(|o| o.section_y) {
+            Some(y) if *axes == (0, 2) => format!("{caption}, terrain at y = {y:.0} m"),
+            _ => caption.to_string(),
+        };
+        scatter_view(
+            &this,
+            p,
+            *axes,
+            &caption,
+            dp,
+            Colouring::Speed(v_max),
+            outline,
+            path,
+        )?;
         rest = below;
     }
-    colour_bar(&bar, v_max, path)?;
+    colour_bar(&bar, v_max, "speed (m/s)", path)?;
     root.present().map_err(err(path))?;
     Ok(())
 }
@@ -466,7 +502,14 @@ pub fn draw_run_plots(
     written.push(out);
     if let Some(p) = particles {
         let out = run_dir.join("snapshot.png");
-        plot_snapshot(p, &format!("{title}: last state"), dp, &out)?;
+        let outline = Outline::of_run(run_dir, p.section_y())?;
+        plot_snapshot(
+            p,
+            outline.as_ref(),
+            &format!("{title}: last state"),
+            dp,
+            &out,
+        )?;
         written.push(out);
     }
     let profiles = run_dir.join(landslide_core::output::free_surface::FILE);
@@ -491,7 +534,7 @@ pub fn plot_free_surface(csv: &Path, title: &str, out: &Path) -> Result<(), Stri
         let eta = s.column(name).unwrap_or_default();
         curves.push(crate::figures::Curve {
             label: format!("t = {t} s"),
-            colour: k - 1,
+            colour: crate::figures::colour(k - 1),
             points: x.iter().copied().zip(eta).collect(),
             pale: false,
         });
@@ -499,7 +542,7 @@ pub fn plot_free_surface(csv: &Path, title: &str, out: &Path) -> Result<(), Stri
     if let (Some(lo), Some(hi)) = (x.first(), x.last()) {
         curves.push(crate::figures::Curve {
             label: "still-water level".into(),
-            colour: 5,
+            colour: crate::figures::colour(5),
             points: vec![(*lo, 0.0), (*hi, 0.0)],
             pale: true,
         });
@@ -510,6 +553,7 @@ pub fn plot_free_surface(csv: &Path, title: &str, out: &Path) -> Result<(), Stri
         y_label: "η (m)".into(),
         curves,
         marks: None,
+        bands: Vec::new(),
     };
     crate::figures::lines(&[panel], title, out)
 }

@@ -561,6 +561,14 @@ fn run_scene<const D: usize>(
     if let Some(w) = warning {
         eprintln!("warning: {w}");
     }
+    // The scene beside its results: `plot` and `compare` draw its walls and terrain from it.
+    let scene_copy = RunFolder::new(out).scene();
+    let pretty = serde_json::from_str::<serde_json::Value>(text)
+        .ok()
+        .and_then(|v| serde_json::to_string_pretty(&v).ok())
+        .unwrap_or_else(|| text.to_string());
+    std::fs::write(&scene_copy, pretty)
+        .map_err(|e| CliError::Output(format!("{}: {e}", scene_copy.display())))?;
     let mut solver = build_solver(scene, spec)?;
     if let Some(c) = resume {
         restore_solver(solver.as_mut(), c)

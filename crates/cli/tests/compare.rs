@@ -98,7 +98,8 @@ fn compare_tabulates_each_run_against_the_given_reference() {
     let md = std::fs::read_to_string(d.join("cmp/compare.md")).unwrap();
     assert!(
         md.contains(
-            "| metric | field | paper simulation | sph (sph) | error | mpm (mpm) | error |"
+            // Runs named as a reader names them: method and spacing.
+            "| metric | field | paper simulation | SPH dp 0.02 m | error | MPM dp 0.02 m | error |"
         ),
         "{md}"
     );
@@ -130,7 +131,13 @@ fn compare_tabulates_each_run_against_the_given_reference() {
     let cells = row(&md, "sliding time (s)");
     assert_eq!((cells[1].as_str(), cells[4].as_str()), ("–", "–"));
     // Runs table and the snapshots compare reads (the last VTU of each folder).
-    assert!(row(&md, "sph")[1] == "sph" && row(&md, "mpm")[1] == "mpm");
+    assert!(row(&md, "SPH dp 0.02 m")[1] == "sph" && row(&md, "MPM dp 0.02 m")[1] == "mpm");
+    // Each run folder keeps the scene that ran, which the snapshots draw their walls from.
+    for m in ["sph", "mpm"] {
+        let scene = std::fs::read_to_string(d.join(m).join("scene.json")).unwrap();
+        let parse = |t: &str| serde_json::from_str::<serde_json::Value>(t).unwrap();
+        assert_eq!(parse(&scene), parse(SCENE), "{m}/scene.json");
+    }
     assert_eq!(md.matches("vtk/snapshot_00005.vtu").count(), 2, "{md}");
     for png in [
         "compare_series.png",
@@ -166,7 +173,7 @@ fn compare_finds_the_shipped_reference_from_the_scene_name() {
     let cells = row(&md, "time of peak speed (s)");
     assert_eq!(cells[2], "7.500");
     assert!(
-        md.contains("- as-lab: no VTK snapshot in the folder"),
+        md.contains("- SPH dp 0.02 m: no VTK snapshot in the folder"),
         "{md}"
     );
     assert_png(&d.join("cmp-lab/compare_snapshots.png"));

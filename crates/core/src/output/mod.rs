@@ -77,6 +77,9 @@ impl RunFolder {
     pub const DEPOSIT: &'static str = "deposit.csv";
     pub const PVD: &'static str = "snapshots.pvd";
     pub const VTK_DIR: &'static str = "vtk";
+    /// The scene that ran (its JSON text with any command-line overrides), so that plots made
+    /// later from the folder can draw its walls, terrain and still-water level.
+    pub const SCENE: &'static str = "scene.json";
 
     pub fn new(root: impl Into<PathBuf>) -> Self {
         Self { root: root.into() }
@@ -137,6 +140,9 @@ impl RunFolder {
     }
     pub fn free_surface(&self) -> PathBuf {
         self.root.join(free_surface::FILE)
+    }
+    pub fn scene(&self) -> PathBuf {
+        self.root.join(Self::SCENE)
     }
 }
 
