@@ -9,10 +9,17 @@
 //!   and its relative error `e = (run − ref)/ref` against the field value when published,
 //!   else the paper's simulation (see [`crate::reference`]); then the runs' cost and stop;
 //! * `compare_series.png`: front displacement `R(t) = F(t) − F(0)` (`runout_m` column) and
-//!   the mass-weighted mean speed (`mean_speed_m_s`) against time for every run, with the
-//!   published points of the reference's `series` marked;
+//!   the mass-weighted mean speed (`mean_speed_m_s`) against time for every run (named
+//!   "SPH dp 1.75 m", one hue per method, darker = finer), the field runout and peak speed as
+//!   bands of the suite's tolerances (10 %, 15 %), the paper's simulated points at their
+//!   times (a start from rest is not marked);
 //! * `compare_deposit.png`: the final deposit surface profiles overlaid (initial ones pale);
-//! * `compare_snapshots.png`: the runs' last snapshots side by side on common axes.
+//! * `compare_free_surface.png` (scenes with free-surface profiles): η(x) of every run, one
+//!   panel per profile time, the still-water level dashed;
+//! * `compare_snapshots.png`: the runs' last snapshots side by side on common axes, the
+//!   scene's walls and terrain as lines (from each run's `scene.json`), water in blue;
+//! * `compare_plan.png` (3D): the deposits from above over the terrain contours, coloured by
+//!   height above the terrain, with the source outline.
 //!
 //! The reference is `--reference FILE`, else `benchmarks/reference/<scene>.json` for the
 //! scene named in the first run's `summary.json` that has one.
@@ -56,6 +63,8 @@ pub struct RunData {
     pub snapshot: Option<(PathBuf, Particles)>,
     /// 3D runs: the first snapshot (the source's footprint in the plan view).
     pub first: Option<Particles>,
+    /// Free-surface profiles η(x) at the scene's profile times (`free_surface.csv`).
+    pub free_surface: Option<Series>,
 }
 
 fn input<E: std::fmt::Display>(e: E) -> CliError {
@@ -138,6 +147,11 @@ impl RunData {
             }
             _ => None,
         };
+        let free_surface = if folder.free_surface().is_file() {
+            Some(Series::read(folder.free_surface()).map_err(input)?)
+        } else {
+            None
+        };
         Ok(Self {
             dir: dir.to_path_buf(),
             label: run_label(&summary),
@@ -146,6 +160,7 @@ impl RunData {
             deposit,
             snapshot,
             first,
+            free_surface,
         })
     }
 
@@ -523,6 +538,59 @@ fn deposit_panel(runs: &[RunData]) -> Option<Panel> {
     })
 }
 
+/// Free-surface profiles: one panel per profile time after the start (the union of the runs' times), every
+/// run's η(x) on it, the still-water level η = 0 dashed.
+fn free_surface_panels(runs: &[RunData]) -> Vec<Panel> {
+    let colours = run_colours(runs);
+    let mut times: Vec<String> = Vec::new();
+    for r in runs {
+        for c in r.free_surface.iter().flat_map(|s| s.columns.iter()) {
+            // The initial profile (t = 0) is the still-water level the panels draw anyway.
+            if let Some(t) = c.strip_prefix("eta_m_t=").filter(|t| *t != "0") {
+                if !times.iter().any(|x| x == t) {
+                    times.push(t.to_string());
+                }
+            }
+        }
+    }
+    times.sort_by(|a, b| {
+        let v = |s: &str| s.parse::<f64>().unwrap_or(f64::INFINITY);
+        v(a).total_cmp(&v(b))
+    });
+    times
+        .iter()
+        .map(|t| {
+            let column = format!("eta_m_t={t}");
+            let curves: Vec<Curve> = runs
+                .iter()
+                .enumerate()
+                .filter_map(|(k, r)| {
+                    let s = r.free_surface.as_ref()?;
+                    let (x, eta) = (s.column("x_m")?, s.column(&column)?);
+                    Some(Curve {
+                        label: r.label.clone(),
+                        colour: colours[k],
+                        points: x.into_iter().zip(eta).collect(),
+                        pale: false,
+                    })
+                })
+                .collect();
+            Panel {
+                title: format!("Free surface η above the still-water level at t = {t} s"),
+                x_label: "x (m)".into(),
+                y_label: "η (m)".into(),
+                curves,
+                marks: None,
+                bands: vec![Band {
+                    label: "still-water level".into(),
+                    value: 0.0,
+                    relative_half_width: 0.0,
+                }],
+            }
+        })
+        .collect()
+}
+
 /// One snapshot panel per run: its last state (or, `first`, its first), the scene's walls.
 fn snapshot_panels(runs: &[RunData], with_source: bool) -> Result<Vec<SnapshotPanel>, CliError> {
     runs.iter()
@@ -564,7 +632,7 @@ fn snapshot_panels(runs: &[RunData], with_source: bool) -> Result<Vec<SnapshotPa
                     }),
                     false,
                 ) => {
-                    format!(", terrain at y = {y:.0} m")
+                    format!(", terrain at y = {:.0} m", y + 0.0)
                 }
                 _ => String::new(),
             };
@@ -621,6 +689,13 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
     if let Some(panel) = deposit_panel(&runs) {
         let png = "compare_deposit.png";
         figures::lines(&[panel], &title, &out.join(png)).map_err(CliError::Output)?;
+        pngs.push(png.to_string());
+    }
+    let profiles = free_surface_panels(&runs);
+    if !profiles.is_empty() {
+        let png = "compare_free_surface.png";
+        figures::lines(&profiles, &format!("{title}: free surface"), &out.join(png))
+            .map_err(CliError::Output)?;
         pngs.push(png.to_string());
     }
     if runs.iter().any(|r| r.snapshot.is_some()) {
