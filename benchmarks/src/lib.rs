@@ -12,6 +12,8 @@
 //! * [`records`], [`report`], [`plot`]: reading run folders, relative
 //!   errors, cheapest resolution within 10 %, observed convergence orders, `papers.md`, and
 //!   the error-against-wall-time PNGs.
+//! * [`summary_page`]: `SUMMARY.md`, the suite on one page (errors at the paper's and the
+//!   finest resolution, SPH against MPM).
 //! * [`l25`]: the orthogonal study run through `landslide sweep` and `landslide sweep merge`
 //!   (runs' table, range and variance analysis beside paper 002's Tables 3–5).
 //!
@@ -24,5 +26,6 @@ pub mod plot;
 pub mod records;
 pub mod report;
 pub mod suite;
+pub mod summary_page;
 pub mod verify;
 pub mod water_cases;

@@ -16,7 +16,7 @@
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use landslide_benchmarks::records::{RunRecord, RunStatus};
-use landslide_benchmarks::{cases, l25, plot, report, suite};
+use landslide_benchmarks::{cases, l25, plot, report, suite, summary_page};
 use landslide_report::reference::Reference;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -341,6 +341,35 @@ fn read_references(benchmarks_dir: &Path, records: &[RunRecord]) -> BTreeMap<Str
     refs
 }
 
+/// Shipped paper cases the suite does not run yet, and where their results are.
+const NOT_IN_SUITE: &[(&str, &str)] = &[
+    ("rzadkiewicz-2d", "paper 000, HBP sand: SPH in `crates/sph/WATER_RESULTS.md`, MPM in `crates/mpm/WATER_RESULTS.md` (MPM stops at 0.740 s with the default shared water field)"),
+    ("rzadkiewicz-coulomb-2d", "paper 000, Coulomb sand: SPH and MPM in the same two files"),
+    ("submerged-column-2d", "paper 002's underwater column: SPH runout 0.397 m, MPM 0.187-0.189 m against 0.192 m measured (the same two files)"),
+];
+
+/// The paper's particle size of each case: its scene's dp (the scenes are written at the
+/// papers' resolution).
+fn paper_resolutions(benchmarks_dir: &Path, records: &[RunRecord]) -> BTreeMap<String, f64> {
+    let mut dps = BTreeMap::new();
+    for r in records {
+        if dps.contains_key(&r.case) {
+            continue;
+        }
+        let path = benchmarks_dir
+            .join("cases")
+            .join(format!("{}.json", r.case));
+        let dp = std::fs::read_to_string(&path)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|v| v.get("dp").and_then(serde_json::Value::as_f64));
+        if let Some(dp) = dp {
+            dps.insert(r.case.clone(), dp);
+        }
+    }
+    dps
+}
+
 fn write_papers(
     records: &[RunRecord],
     methods: &[String],
@@ -370,6 +399,18 @@ fn write_papers(
         serde_json::to_string_pretty(records)?,
     )?;
     println!("wrote {}", md_path.display());
+    let summary_path = out.join("SUMMARY.md");
+    std::fs::write(
+        &summary_path,
+        summary_page::markdown(
+            records,
+            &refs,
+            &paper_resolutions(benchmarks_dir, records),
+            NOT_IN_SUITE,
+            &header,
+        ),
+    )?;
+    println!("wrote {}", summary_path.display());
     let mut cases_seen: Vec<&str> = Vec::new();
     for r in records {
         if !cases_seen.contains(&r.case.as_str()) {
