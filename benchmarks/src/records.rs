@@ -24,6 +24,8 @@ pub struct Summary {
     pub stopped_by: Option<String>,
     pub failed: Option<bool>,
     pub runout_m: Option<f64>,
+    /// Robust runout (99.5th-percentile front, end minus start).
+    pub runout_p995_m: Option<f64>,
     pub front_position_m: Option<f64>,
     pub peak_speed_m_s: Option<f64>,
     pub peak_speed_time_s: Option<f64>,
@@ -77,6 +79,7 @@ impl Summary {
             stopped_by: text(v, "stopped_by"),
             failed: v.get("failed").and_then(Value::as_bool),
             runout_m: num(v, "runout_m"),
+            runout_p995_m: num(v, "runout_p995_m"),
             front_position_m: num(v, "front_position_m"),
             peak_speed_m_s: num(v, "peak_speed_m_s"),
             peak_speed_time_s: num(v, "peak_speed_time_s"),
@@ -102,17 +105,27 @@ impl Summary {
         }
     }
 
+    /// Read a run's `summary.json`. A summary written before `runout_p995_m` existed gets it
+    /// from the `front_p995_m` column of the `series.csv` beside it (last row minus first),
+    /// which is the same quantity, so older run folders need not be run again.
     pub fn read(path: &Path) -> Result<Self, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
         let v: Value =
             serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-        Ok(Self::from_value(&v))
+        let mut s = Self::from_value(&v);
+        if s.runout_p995_m.is_none() && s.failed != Some(true) {
+            s.runout_p995_m = path
+                .parent()
+                .and_then(|d| robust_runout_from_series(&d.join("series.csv")));
+        }
+        Ok(s)
     }
 
     /// A metric by its summary name (the names reference files use).
     pub fn metric(&self, name: &str) -> Option<f64> {
         match name {
             "runout_m" => self.runout_m,
+            "runout_p995_m" => self.runout_p995_m,
             "peak_speed_m_s" => self.peak_speed_m_s,
             "peak_speed_time_s" => self.peak_speed_time_s,
             "sliding_time_s" => self.sliding_time_s,
@@ -120,6 +133,16 @@ impl Summary {
             _ => None,
         }
     }
+}
+
+/// `front_p995_m` of the last row minus the first in a run's `series.csv`.
+fn robust_runout_from_series(path: &Path) -> Option<f64> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let mut lines = text.lines();
+    let col = lines.next()?.split(',').position(|c| c == "front_p995_m")?;
+    let value = |line: &str| line.split(',').nth(col)?.parse::<f64>().ok();
+    let rows: Vec<&str> = lines.filter(|l| !l.is_empty()).collect();
+    Some(value(rows.last()?)? - value(rows.first()?)?)
 }
 
 /// How a run ended, from the suite's point of view.

@@ -140,10 +140,12 @@ pub fn markdown(
         );
         md.push_str(
             "| method | dp (m) | particles (moving) | steps | wall (s) | M particle-steps/s | stop | runout (m) | err | \
-             vs paper sim | peak speed (m/s) | err | peak at (s) | sliding (s) | simulated / end (s) | lost | \
-             tracked Δx (m) |\n",
+             vs paper sim | robust runout (m) | err | peak speed (m/s) | err | peak at (s) | sliding (s) | \
+             simulated / end (s) | lost | tracked Δx (m) |\n",
         );
-        md.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        md.push_str(
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        );
         let mut methods: Vec<&str> = Vec::new();
         for r in records.iter().filter(|r| r.case == case) {
             if !methods.contains(&r.method.as_str()) {
@@ -166,13 +168,17 @@ pub fn markdown(
                     .value("runout_m")
                     .zip(rm.and_then(|m| m.paper_sim))
                     .and_then(|(v, t)| rel_error(v, t));
+                let robust_err = r
+                    .value("runout_p995_m")
+                    .zip(reference.target("runout_m"))
+                    .and_then(|(v, t)| rel_error(v, t));
                 let speed_err = r
                     .value("peak_speed_m_s")
                     .zip(reference.target("peak_speed_m_s"))
                     .and_then(|(v, t)| rel_error(v, t));
                 let _ = writeln!(
                     md,
-                    "| {method} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} | {} |",
+                    "| {method} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} | {} |",
                     fmt_opt(Some(r.dp), 3),
                     fmt_opt(s.particles, 0),
                     fmt_opt(s.moving_particles, 0),
@@ -183,6 +189,8 @@ pub fn markdown(
                     fmt_opt(s.runout_m, 1),
                     fmt_pct(runout_err),
                     fmt_pct(runout_sim),
+                    fmt_opt(s.runout_p995_m, 1),
+                    fmt_pct(robust_err),
                     fmt_opt(s.peak_speed_m_s, 2),
                     fmt_pct(speed_err),
                     fmt_opt(s.peak_speed_time_s, 1),

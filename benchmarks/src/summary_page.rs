@@ -5,7 +5,8 @@
 //! SPH against MPM at the finest resolution both reached.
 //!
 //! Errors are against the field value when published, else the paper's simulation (as in
-//! `papers.md`). SPH against MPM is `(SPH − MPM) / ((SPH + MPM)/2)`, the difference in units
+//! `papers.md`). "Robust runout" is the 99.5th-percentile front's travel (defined in
+//! `landslide_core::probes`), beside the farthest particle's. SPH against MPM is `(SPH − MPM) / ((SPH + MPM)/2)`, the difference in units
 //! of the two methods' mean, so neither method is the reference.
 
 use crate::records::{RunRecord, RunStatus};
@@ -18,21 +19,23 @@ use std::fmt::Write;
 struct Cell {
     dp: f64,
     runout_err: Option<f64>,
+    robust_err: Option<f64>,
     speed_err: Option<f64>,
     wall_s: Option<f64>,
     stop: String,
 }
 
 fn cell(r: &RunRecord, reference: &Reference) -> Cell {
-    let err = |metric: &str| {
+    let err = |metric: &str, target: &str| {
         r.value(metric)
-            .zip(reference.target(metric))
+            .zip(reference.target(target))
             .and_then(|(v, t)| rel_error(v, t))
     };
     Cell {
         dp: r.dp,
-        runout_err: err("runout_m"),
-        speed_err: err("peak_speed_m_s"),
+        runout_err: err("runout_m", "runout_m"),
+        robust_err: err("runout_p995_m", "runout_m"),
+        speed_err: err("peak_speed_m_s", "peak_speed_m_s"),
         wall_s: r.wall_time(),
         stop: match &r.status {
             RunStatus::Completed => r
@@ -45,6 +48,9 @@ fn cell(r: &RunRecord, reference: &Reference) -> Cell {
         },
     }
 }
+
+/// A method's finest run: dp, runout, robust runout, peak speed.
+type Finest = (f64, Option<f64>, Option<f64>, Option<f64>);
 
 fn pct(e: Option<f64>, tol: f64) -> String {
     match e {
@@ -90,8 +96,8 @@ pub fn markdown(
         100.0 * SPEED_TOL
     );
     md.push_str(
-        "| case | method | paper dp (m) | runout | peak speed | wall (s) | finest dp (m) | runout | peak speed | wall (s) | stop at finest |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| case | method | paper dp (m) | runout | robust runout | peak speed | wall (s) | finest dp (m) | runout | robust runout | peak speed | wall (s) | stop at finest |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     let mut cases: Vec<&str> = Vec::new();
     for r in records {
@@ -102,7 +108,7 @@ pub fn markdown(
     let mut agreement = String::new();
     for case in &cases {
         let reference = references.get(*case).cloned().unwrap_or_default();
-        let mut finest_values: BTreeMap<&str, (f64, Option<f64>, Option<f64>)> = BTreeMap::new();
+        let mut finest_values: BTreeMap<&str, Finest> = BTreeMap::new();
         for method in ["sph", "mpm"] {
             let runs = runs_of(records, case, method);
             let Some(finest) = runs
@@ -120,14 +126,16 @@ pub fn markdown(
             let f = cell(finest, &reference);
             let _ = writeln!(
                 md,
-                "| {case} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {case} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 method.to_uppercase(),
                 num(p.as_ref().map(|c| c.dp), 3),
                 pct(p.as_ref().and_then(|c| c.runout_err), RUNOUT_TOL),
+                pct(p.as_ref().and_then(|c| c.robust_err), RUNOUT_TOL),
                 pct(p.as_ref().and_then(|c| c.speed_err), SPEED_TOL),
                 num(p.as_ref().and_then(|c| c.wall_s), 0),
                 num(Some(f.dp), 3),
                 pct(f.runout_err, RUNOUT_TOL),
+                pct(f.robust_err, RUNOUT_TOL),
                 pct(f.speed_err, SPEED_TOL),
                 num(f.wall_s, 0),
                 f.stop,
@@ -137,6 +145,7 @@ pub fn markdown(
                 (
                     f.dp,
                     finest.value("runout_m"),
+                    finest.value("runout_p995_m"),
                     finest.value("peak_speed_m_s"),
                 ),
             );
@@ -155,11 +164,12 @@ pub fn markdown(
             };
             let _ = writeln!(
                 agreement,
-                "| {case} | {} / {} | {} | {} |",
+                "| {case} | {} / {} | {} | {} | {} |",
                 s.0,
                 m.0,
                 diff(s.1, m.1),
-                diff(s.2, m.2)
+                diff(s.2, m.2),
+                diff(s.3, m.3)
             );
         }
     }
@@ -167,7 +177,7 @@ pub fn markdown(
         md.push_str(
             "\n## SPH against MPM at the finest resolution\n\n\
              (SPH − MPM) / mean of the two; ✓ within 10 %.\n\n\
-             | case | dp SPH / MPM (m) | runout | peak speed |\n|---|---|---|---|\n",
+             | case | dp SPH / MPM (m) | runout | robust runout | peak speed |\n|---|---|---|---|---|\n",
         );
         md.push_str(&agreement);
     }
@@ -194,6 +204,7 @@ mod tests {
             status: RunStatus::Completed,
             summary: Some(Summary {
                 runout_m: Some(runout),
+                runout_p995_m: Some(runout - 5.0),
                 peak_speed_m_s: Some(speed),
                 wall_time_s: Some(10.0 / dp),
                 stopped_by: Some("rest".into()),
@@ -220,14 +231,18 @@ mod tests {
         let refs = BTreeMap::from([("c".to_string(), reference)]);
         let dp = BTreeMap::from([("c".to_string(), 2.0)]);
         let md = markdown(&records, &refs, &dp, &[("w", "elsewhere")], "");
-        // SPH: +5 % runout at dp 2 (within 10 %), +20 % at dp 1 (outside); peak speed +20 %
-        // (outside 15 %) and +10 % (within).
+        // SPH: +5 % runout at dp 2 (within 10 %), +20 % at dp 1 (outside); robust runout 5 m
+        // less: +0 % and +15 %; peak speed +20 % (outside 15 %) and +10 % (within).
         assert!(
-            md.contains("| c | SPH | 2.000 | +5.0 % ✓ | +20.0 % ✗ | 5 | 1.000 | +20.0 % ✗ | +10.0 % ✓ | 10 | rest |"),
+            md.contains("| c | SPH | 2.000 | +5.0 % ✓ | +0.0 % ✓ | +20.0 % ✗ | 5 | 1.000 | +20.0 % ✗ | +15.0 % ✗ | +10.0 % ✓ | 10 | rest |"),
             "{md}"
         );
-        // Finest: SPH 120 vs MPM 100 → 20/110 = +18.2 %; speeds 11 vs 10 → 1/10.5 = +9.5 %.
-        assert!(md.contains("| c | 1 / 1 | +18.2 % ✗ | +9.5 % ✓ |"), "{md}");
+        // Finest: SPH 120 vs MPM 100 → 20/110 = +18.2 %; robust 115 vs 95 → 20/105 = +19.0 %;
+        // speeds 11 vs 10 → 1/10.5 = +9.5 %.
+        assert!(
+            md.contains("| c | 1 / 1 | +18.2 % ✗ | +19.0 % ✗ | +9.5 % ✓ |"),
+            "{md}"
+        );
         assert!(md.contains("- `w`: elsewhere"));
     }
 }

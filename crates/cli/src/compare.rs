@@ -169,6 +169,7 @@ impl RunData {
         let s = &self.summary;
         match name {
             "runout_m" => s.runout_m,
+            "runout_p995_m" => s.runout_p995_m,
             "front_position_m" => s.front_position_m,
             "peak_speed_m_s" => Some(s.peak_speed_m_s),
             "peak_speed_time_s" => Some(s.peak_speed_time_s),
@@ -197,8 +198,9 @@ impl RunData {
 }
 
 /// Metrics compared, in table order, with their printed names.
-const METRICS: [(&str, &str); 4] = [
+const METRICS: [(&str, &str); 5] = [
     ("runout_m", "runout (m)"),
+    ("runout_p995_m", "robust runout, 99.5th percentile (m)"),
     ("peak_speed_m_s", "peak speed (m/s)"),
     ("peak_speed_time_s", "time of peak speed (s)"),
     ("sliding_time_s", "sliding time (s)"),
@@ -350,8 +352,14 @@ pub fn markdown(runs: &[RunData], reference: Option<&Reference>, pngs: &[String]
         md.push('\n');
     };
     for (key, name) in METRICS {
+        // The robust runout is judged against the same published runout.
+        let published_as = if key == "runout_p995_m" {
+            "runout_m"
+        } else {
+            key
+        };
         let refm = reference
-            .and_then(|r| r.metrics.get(key))
+            .and_then(|r| r.metrics.get(published_as))
             .cloned()
             .unwrap_or_default();
         row(

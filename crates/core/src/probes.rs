@@ -13,8 +13,11 @@
 //!   exactly (same convention as gauges and the deposit). The maximum is used because the
 //!   dam-break and runout references (Martin & Moyce 1952; the papers' runout tables) quote
 //!   the leading edge; a robust variant, the 99.5th percentile of `x_i·d` (nearest rank,
-//!   plus `dp/2`), is reported alongside at output times.
-//! * **Runout** `R(t) = F(t) − F(0)`.
+//!   plus `dp/2`), is reported alongside at output times: it ignores the 0.5 % farthest
+//!   particles, so one particle thrown ahead does not move it (issue 17).
+//! * **Runout** `R(t) = F(t) − F(0)`; the robust runout `R_p995 = F_p995(end) − F_p995(0)`
+//!   (`runout_p995_m` in `summary.json`) is the deposit's travel without its outliers, reported
+//!   beside the farthest-particle runout.
 //! * **Speeds**: mass-weighted mean speed `v̄ = Σ m_i |v_i| / Σ m_i` of the measured mass
 //!   (the "speed of the sliding mass" that papers 001/002 report; its maximum over time
 //!   is `peak_speed_m_s`), and the largest particle speed (its maximum over time is
@@ -615,9 +618,24 @@ impl<const D: usize> Probes<D> {
 
     /// 99.5th-percentile front (nearest rank) of `x·d` over measured particles, plus `dp/2`.
     pub fn robust_front(&self, store: &ParticleStore<D>) -> Option<f64> {
+        self.robust_front_of(store, &store.position)
+    }
+
+    /// The robust front of the particles' initial positions: the start of the robust runout
+    /// `R_p995 = F_p995(t) − F_p995(0)`. Read from the store's `initial_position` column, so a
+    /// resumed run gets the same value without a checkpoint field.
+    pub fn initial_robust_front(&self, store: &ParticleStore<D>) -> Option<f64> {
+        self.robust_front_of(store, &store.initial_position)
+    }
+
+    fn robust_front_of(
+        &self,
+        store: &ParticleStore<D>,
+        positions: &[SVector<f64, D>],
+    ) -> Option<f64> {
         let mut v: Vec<f64> = (0..store.len())
             .filter(|&i| self.is_measured(store, i))
-            .map(|i| store.position[i].dot(&self.direction))
+            .map(|i| positions[i].dot(&self.direction))
             .collect();
         if v.is_empty() {
             return None;
@@ -813,6 +831,30 @@ mod tests {
         let p = Probes::new(&scene, &s).unwrap();
         assert!((p.robust_front(&s).unwrap() - 994.05).abs() < TOL);
         assert!((p.initial_front_m.unwrap() - 999.05).abs() < TOL);
+    }
+
+    /// The robust runout is the deposit's travel without its outliers: every particle moves
+    /// 10 m and one is thrown 500 m ahead. The farthest-particle runout is 510 m; the robust
+    /// one 10 m (the thrown particle is in the top 0.5 %), from the initial positions kept in
+    /// the store.
+    #[test]
+    fn robust_runout_ignores_a_particle_thrown_ahead() {
+        let scene = scene_2d(0.1);
+        let pts: Vec<_> = (0..1000)
+            .map(|k| (k as f64, 0.0, 0.0, 0.0, Phase::Soil))
+            .collect();
+        let mut s = store_2d(&pts);
+        let p = Probes::new(&scene, &s).unwrap();
+        for x in s.position.iter_mut() {
+            x[0] += 10.0;
+        }
+        s.position[999][0] += 500.0;
+        let f0 = p.initial_robust_front(&s).unwrap();
+        let f = p.robust_front(&s).unwrap();
+        assert!((f0 - 994.05).abs() < TOL, "{f0}");
+        assert!((f - f0 - 10.0).abs() < TOL, "{}", f - f0);
+        let farthest = s.position[999][0] + 0.05 - p.initial_front_m.unwrap();
+        assert!((farthest - 510.0).abs() < TOL);
     }
 
     #[test]

@@ -95,6 +95,10 @@ pub struct RunSummary {
     pub front_position_p995_m: Option<f64>,
     pub initial_front_m: Option<f64>,
     pub runout_m: Option<f64>,
+    /// Robust runout: 99.5th-percentile front at the end minus the same at the start
+    /// ([`crate::probes`]); absent in summaries written before it existed.
+    #[serde(default)]
+    pub runout_p995_m: Option<f64>,
     /// Max over time of the mass-weighted mean speed of the measured mass.
     pub peak_speed_m_s: f64,
     pub peak_speed_time_s: f64,
@@ -282,6 +286,14 @@ impl RunSummary {
             },
             initial_front_m: probes.initial_front_m,
             runout_m: last.runout_m,
+            runout_p995_m: if failed {
+                None
+            } else {
+                probes
+                    .robust_front(store)
+                    .zip(probes.initial_robust_front(store))
+                    .map(|(f, f0)| f - f0)
+            },
             peak_speed_m_s: probes.peak_speed_m_s,
             peak_speed_time_s: probes.peak_speed_time_s,
             peak_particle_speed_m_s: probes.peak_particle_speed_m_s,
