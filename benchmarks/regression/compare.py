@@ -15,6 +15,11 @@ MACHINE_KEYS = {
 }
 
 
+# Fields added to summary.json after some baselines were recorded: compared when both runs
+# have them, not a difference when only the new run does (runout_p995_m: 2026-12-18).
+ADDED_KEYS = {"runout_p995_m"}
+
+
 def strip_machine_fields(v):
     if isinstance(v, dict):
         return {k: strip_machine_fields(x) for k, x in v.items() if k not in MACHINE_KEYS}
@@ -41,6 +46,8 @@ def first_diff(a, b, path="$"):
     if isinstance(a, dict):
         for k in sorted(set(a) | set(b)):
             if k not in a or k not in b:
+                if k in ADDED_KEYS and k in b:
+                    continue
                 return f"{path}.{k}: only in {'new' if k in b else 'recorded'}"
             d = first_diff(a[k], b[k], f"{path}.{k}")
             if d:

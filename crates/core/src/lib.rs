@@ -21,6 +21,7 @@
 //! scene         Scene<D>, the validated scene every method runs; SceneError
 //! shapes        the lattice points of a body's shape
 //! asc           ESRI ASCII grid terrain files → Heightfield
+//! overburden    the weight above each particle of its lattice column (geostatic starts)
 //! geometry      boxes, the lattice, terrain and walls with signed distance and normal
 //! schema        the scene file's serde types (SceneFile and its specs)
 //! store         ParticleStore<D>: every particle as a struct of arrays
@@ -42,6 +43,7 @@ pub mod geometry;
 pub mod health;
 pub mod neighbour;
 pub mod output;
+pub mod overburden;
 pub mod phase;
 pub mod probes;
 pub mod scene;

@@ -22,11 +22,11 @@
 use crate::materials::MaterialModel;
 use crate::numerics::{InitialStress, MpmNumerics};
 use crate::water::{Carrier, TwoPhase};
+use landslide_core::overburden::overburden_pressure;
 use landslide_core::scene::{Scene, SceneError};
 use landslide_core::ParticleStore;
-use landslide_rheology::{Law, PressureSource, Rheology, StressInput};
-use nalgebra::{Matrix3, SVector, Vector3};
-use std::collections::BTreeMap;
+use landslide_rheology::{k0_stress, measured_k0, PressureSource};
+use nalgebra::{Matrix3, SVector};
 
 /// The initial stress the scene asks for: `numerics.mpm.initial_stress`, by default geostatic
 /// when gravity is non-zero.
@@ -263,94 +263,16 @@ pub fn set_two_phase_initial_state<const D: usize>(
     Ok(used)
 }
 
-/// K0 from the law's elastic response; `None` if it does not give a compressive vertical stress.
-pub fn measured_k0<const D: usize>(law: &Law, rho0: f64, g_hat: &SVector<f64, D>) -> Option<f64> {
-    let eps = 1e-7;
-    let l = -(g_hat * g_hat.transpose()) * eps;
-    let mut state = vec![0.0; Rheology::<D>::state_len(law)];
-    let out = Rheology::<D>::update(
-        law,
-        &StressInput {
-            velocity_gradient: l,
-            dt: 1.0,
-            stress: Matrix3::zeros(),
-            pressure: 0.0,
-            density: rho0,
-        },
-        &mut state,
-    );
-    let gv = embed(g_hat);
-    // A horizontal direction: out of plane in 2D (axis 2), else any axis ⟂ ĝ.
-    let h = if D == 2 {
-        Vector3::new(0.0, 0.0, 1.0)
-    } else {
-        let mut best = Vector3::zeros();
-        for a in 0..3 {
-            let mut e = Vector3::zeros();
-            e[a] = 1.0;
-            let t = e - gv * gv.dot(&e);
-            if t.norm() > best.norm() {
-                best = t;
-            }
-        }
-        best.normalize()
-    };
-    let sv = gv.dot(&(out.stress * gv));
-    let sh = h.dot(&(out.stress * h));
-    let k0 = sh / sv;
-    (sv < 0.0 && k0.is_finite() && k0 > 0.0).then_some(k0)
-}
-
-pub fn embed<const D: usize>(v: &SVector<f64, D>) -> Vector3<f64> {
-    let mut out = Vector3::zeros();
-    for a in 0..D.min(3) {
-        out[a] = v[a];
-    }
-    out
-}
-
-/// Vertical stress σ_v (negative) of every point from the overburden of its lattice column.
-pub fn overburden<const D: usize>(
+/// Vertical stress σ_v (negative) of every point from the overburden of its lattice column
+/// ([`landslide_core::overburden`], shared with SPH).
+fn overburden<const D: usize>(
     position: &[SVector<f64, D>],
     mass: &[f64],
     gravity: &SVector<f64, D>,
     dp: f64,
 ) -> Vec<f64> {
-    let g = gravity.norm();
-    let mut out = vec![0.0; position.len()];
-    if g == 0.0 {
-        return out;
-    }
-    let up = -gravity / g;
-    // Column axes: all but the one most aligned with gravity.
-    let vertical = (0..D)
-        .max_by(|&a, &b| up[a].abs().total_cmp(&up[b].abs()))
-        .unwrap_or(0);
-    let mut columns: BTreeMap<Vec<i64>, Vec<usize>> = BTreeMap::new();
-    for (i, x) in position.iter().enumerate() {
-        let key: Vec<i64> = (0..D)
-            .filter(|&a| a != vertical)
-            // The seeding lattice's own index: `(x/dp).round()` put the centres (k + ½) dp on
-            // a rounding tie, and columns whose ties rounded alike were merged (measured: twice
-            // the hydrostatic pressure in some columns of a 1 m × 0.5 m tank at dp 0.025).
-            .map(|a| landslide_core::geometry::lattice_index(x[a], dp))
-            .collect();
-        columns.entry(key).or_default().push(i);
-    }
-    let area = dp.powi(D as i32 - 1);
-    for idx in columns.values_mut() {
-        idx.sort_by(|&a, &b| position[b].dot(&up).total_cmp(&position[a].dot(&up)));
-        let mut above = 0.0;
-        for &i in idx.iter() {
-            out[i] = -g * (above + 0.5 * mass[i]) / area;
-            above += mass[i];
-        }
-    }
-    out
-}
-
-/// `σ_v [K0 I + (1 − K0) ĝĝᵀ]`.
-pub fn k0_stress<const D: usize>(sigma_v: f64, k0: f64, g_hat: &SVector<f64, D>) -> Matrix3<f64> {
-    let gv = embed(g_hat);
-    (Matrix3::identity() * k0 + gv * gv.transpose() * (1.0 - k0)) * sigma_v
+    overburden_pressure(position, mass, |_| true, gravity, dp)
+        .into_iter()
+        .map(|p| -p)
+        .collect()
 }

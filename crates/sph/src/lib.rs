@@ -11,7 +11,6 @@
 //! | `pass.rs` | the interaction pass: every pair term (continuity, δ-SPH, pressure or stress, artificial viscosity and stress, viscous operator, wall slip and friction, velocity gradient) |
 //! | `stress.rs` | the law loops: EOS-law viscosities, full-stress updates, artificial stress, stress smoothing, wall-pair stresses |
 //! | `pore.rs` | pore pressure of saturated soil: hydrostatic below the still water + the surrounding water's excess |
-//! | `geostatic.rs` | the at-rest start of scenes with saturated soil: column overburden, K0 effective stress |
 //!
 //! `solver/` is `Sph<D>`; each stage of a step is a method in the file of its part:
 //!
@@ -107,10 +106,13 @@
 //!   Drucker–Prager) integrate the effective stress σ′ in the stress column and the momentum
 //!   equation sees σ′ − p_w I; the stress smoothing counts water as empty space for σ′ (the
 //!   skeleton's surface is traction-free under water). Dry soils keep total stress exactly.
-//! * **Initial state** (`geostatic.rs`): every moving EOS particle starts at the density of its
-//!   own EOS at the overburden of its lattice column (water above the soil surface + ρ_sat g ×
-//!   depth), saturated elastoplastic soil at the K0 effective stress
-//!   `σ′_v = −(p_v − p_h)`, `σ′_h = K0 σ′_v`, K0 the law's own uniaxial-strain ratio (ν/(1 − ν)).
+//! * **Initial state** (`solver/multiphase.rs`): every moving EOS particle starts at the
+//!   density of its own EOS at the overburden of its lattice column (water above the soil
+//!   surface + ρ_sat g × depth; `landslide_core::overburden`, shared with MPM), so a heavy layer
+//!   under a light one starts in equilibrium; saturated elastoplastic soil at the K0 effective
+//!   stress `σ′_v = −(p_v − p_h)`, `σ′_h = K0 σ′_v`, K0 the law's own uniaxial-strain ratio
+//!   (ν/(1 − ν) when elastic; `landslide_rheology::k0`, shared with MPM; Potts & Zdravković
+//!   1999, the "K0 procedure").
 //!   Tests: `buoyancy.rs` (σ′_v = ρ′ g (H − z)), `submerged_slope.rs` (the limit tanθ = tanφ
 //!   under water, and the wrong hold of a total-stress soil).
 //! * **Integrator**: `rzadkiewicz-2d` (HBP) runs Verlet (one pass a step, 1.7× the speed, the
@@ -199,7 +201,6 @@
 //! 90 234 particles (dp 0.005). Details and all commands: `crates/sph/README.md`.
 
 pub mod estimate;
-pub mod geostatic;
 pub mod kernel;
 pub mod numerics;
 pub mod pass;

@@ -8,10 +8,11 @@
 use super::boundaries::nearest_material;
 use super::materials::Materials;
 use super::Sph;
-use crate::geostatic::{k0_stress, measured_k0, overburden};
 use crate::pore::{pore_pressures, Hydrostatic, PoreInput};
+use landslide_core::overburden::overburden_pressure;
 use landslide_core::scene::{Scene, SceneError};
 use landslide_core::{ParticleStore, Phase};
+use landslide_rheology::{k0_stress, measured_k0};
 use nalgebra::SVector;
 use rayon::prelude::*;
 
@@ -134,7 +135,7 @@ impl<const D: usize> Multiphase<D> {
     /// The at-rest state (`numerics.sph.hydrostatic_init`, after the single-phase start has set
     /// the walls): every moving EOS particle at the density of its own EOS at the overburden
     /// of its column, every saturated full-stress particle at the K0 effective stress of the
-    /// overburden less the hydrostatic pore pressure (`geostatic.rs`).
+    /// overburden less the hydrostatic pore pressure (`landslide_core::overburden`).
     pub fn initial_state(
         &self,
         mats: &Materials,
@@ -143,7 +144,7 @@ impl<const D: usize> Multiphase<D> {
         dp: f64,
     ) {
         let moving: Vec<bool> = store.phase.iter().map(|&p| p != Phase::Boundary).collect();
-        let pv = overburden(&store.position, &store.mass, &moving, gravity, dp);
+        let pv = overburden_pressure(&store.position, &store.mass, |i| moving[i], gravity, dp);
         let g = gravity.norm();
         if g == 0.0 {
             return;
