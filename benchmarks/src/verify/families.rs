@@ -409,7 +409,10 @@ fn bingham_channel(frac: f64, dp: f64) -> Case {
         ],
         "end_time": 1.0, "output": {"interval": 0.05, "vtk": false}, "rest": {"enabled": false},
         "probes": {"direction": [1.0, 0.0], "tracked": [{"name": "centre", "initial_position": [0.15, hh]}]},
-        "numerics": {"sph": {"hydrostatic_init": false, "periodic": {"axis": 0, "min": 0.0, "max": 0.3}}}
+        "numerics": {
+            "sph": {"hydrostatic_init": false, "periodic": {"axis": 0, "min": 0.0, "max": 0.3}},
+            "mpm": {"periodic": {"axis": 0, "min": 0.0, "max": 0.3}}
+        }
     });
     Case {
         family: "bingham-channel",
@@ -429,7 +432,7 @@ fn bingham_channel(frac: f64, dp: f64) -> Case {
                 o.at_time("centre_speed_m_s", 1.0)
             },
         )],
-        unavailable: vec![("mpm", "MPM has no periodic direction yet")],
+        unavailable: vec![],
     }
 }
 

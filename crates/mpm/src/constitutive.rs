@@ -158,6 +158,7 @@ impl<const D: usize> Mpm<D> {
         let layout = &grid.layout;
         self.smoothing.dj.resize(n, 1.0);
         self.smoothing.cell_of.resize(n, 0);
+        let periodic = self.periodic.as_ref();
         {
             let pos = &st.position;
             self.smoothing
@@ -171,7 +172,12 @@ impl<const D: usize> Mpm<D> {
                     *dj = det(&(SMatrix::<f64, D, D>::identity() + l * dt));
                     let mut k = 0usize;
                     for a in 0..D {
-                        k += (x[a].floor() as i64 - layout.lo[a]) as usize * layout.stride[a];
+                        let mut c = x[a].floor() as i64;
+                        if let Some(p) = periodic.filter(|p| p.axis == a) {
+                            // A cell straddling the period's ends is one cell.
+                            c = p.wrap_cell(c);
+                        }
+                        k += (c - layout.lo[a]) as usize * layout.stride[a];
                     }
                     *cell = k as u32;
                 });

@@ -50,7 +50,14 @@ impl<const D: usize> Mpm<D> {
                 },
                 |a, b| (a.0.inf(&b.0), a.1.sup(&b.1)),
             );
+        let (mut min, mut max) = (min, max);
+        if let Some(p) = &self.periodic {
+            p.cover_bounds(&mut min, &mut max);
+        }
         self.grid.cover(&min, &max);
+        if let Some(p) = &mut self.periodic {
+            p.refresh(&self.grid);
+        }
         let (shape, inv) = (self.shape, self.inv_dx);
         self.stencils.resize(self.store.len(), Stencil::default());
         self.stencils

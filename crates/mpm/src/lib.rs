@@ -134,6 +134,7 @@ mod health;
 pub mod materials;
 pub mod numerics;
 mod p2g;
+pub mod periodic;
 pub mod plan;
 mod report;
 pub mod shape;

@@ -3,6 +3,7 @@
 //! Parsed from the scene's `numerics.mpm` JSON value (`null` or absent = all defaults) with
 //! unknown fields rejected; a bad field is reported as `numerics.mpm.<field>`.
 
+pub use crate::periodic::PeriodicSpec;
 use landslide_core::scene::SceneError;
 use serde::Deserialize;
 
@@ -140,6 +141,11 @@ pub struct MpmNumerics {
     /// default submerged column stops at 1.66 s (a free-water point trapped under the sand at
     /// the toe, compressed to 2 ρ0), where the shared field reached 4.68 s.
     pub free_water_field: bool,
+    /// One periodic direction (default none): `{"axis": 0, "min": 0.0, "max": 0.3}`, the
+    /// shape of `numerics.sph.periodic`. Points leaving at one end re-enter at the other and
+    /// the grid wraps its node indices along the axis (`crate::periodic`); the period must be
+    /// a whole number of grid cells, at least four, inside the domain. Not with saturated soil.
+    pub periodic: Option<PeriodicSpec>,
 }
 
 impl Default for MpmNumerics {
@@ -165,6 +171,7 @@ impl Default for MpmNumerics {
             reorder_interval: 50,
             water_bulk_modulus: None,
             free_water_field: false,
+            periodic: None,
         }
     }
 }
@@ -287,6 +294,11 @@ impl MpmNumerics {
                         landslide_core::scene::compact_number(k)
                     ),
                 );
+            }
+        }
+        if let Some(p) = self.periodic {
+            if !(p.min.is_finite() && p.max.is_finite() && p.max > p.min) {
+                return bad("periodic", "expected finite min < max (m)".to_string());
             }
         }
         Ok(())

@@ -92,6 +92,15 @@ impl<const D: usize> Mpm<D> {
                 ),
             }
         });
+        if let Some(p) = &self.periodic {
+            // The ghosts' remapped momenta onto their images and back (masses were folded
+            // after P2G already).
+            p.fold(
+                &mut self.grid,
+                |c, g| c.momentum += g.momentum,
+                |g, c| g.momentum = c.momentum,
+            );
+        }
         self.grid.nodes.par_iter_mut().for_each(|n| {
             if n.mass > 0.0 {
                 n.velocity = n.momentum / n.mass;

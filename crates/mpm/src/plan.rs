@@ -65,6 +65,13 @@ pub enum Stage {
     ConstitutiveTwoPhase,
     /// Water exchanged between the free-water points and the pores through the interface.
     WaterExchange,
+    // The periodic direction (`numerics.mpm.periodic` only; `crate::periodic`).
+    /// Ghost nodes' mass, momentum and force added to their canonical images and copied back.
+    PeriodicFold,
+    /// Ghost nodes given their canonical node's state again (before a gather).
+    PeriodicSync,
+    /// Points past one end of the period put back at the other (energy of the jump kept).
+    PeriodicWrap,
 }
 
 impl Stage {
@@ -97,6 +104,9 @@ impl Stage {
                 "velocity gradients + porosity, pore pressure, effective stress"
             }
             Stage::WaterExchange => "free water <-> pore water exchange at the interface",
+            Stage::PeriodicFold => "periodic fold of ghost nodes",
+            Stage::PeriodicSync => "periodic sync of ghost nodes",
+            Stage::PeriodicWrap => "periodic wrap of points",
         }
     }
 }
@@ -148,12 +158,17 @@ pub fn build_plan<const D: usize>(
     // One stage or its two-phase replacement.
     let pick = |one: Stage, two: Stage| if two_phase { two } else { one };
 
+    // A periodic direction is refused with saturated soil (`Mpm::new`).
+    let periodic = num.periodic.is_some() && !two_phase;
     let mut stages = vec![
         Stage::Reorder,
         Stage::Stencils,
         pick(Stage::P2g, Stage::P2gTwoPhase),
-        Stage::NodalVelocity,
     ];
+    if periodic {
+        stages.push(Stage::PeriodicFold);
+    }
+    stages.push(Stage::NodalVelocity);
     if two_phase {
         stages.push(Stage::WaterNodalVelocity);
     }
@@ -175,14 +190,21 @@ pub fn build_plan<const D: usize>(
             stages.push(Stage::WaterContact);
         }
     }
+    if periodic {
+        stages.push(Stage::PeriodicSync);
+    }
     stages.push(pick(Stage::G2p, Stage::G2pTwoPhase));
     if num.scheme == Scheme::Musl {
+        // Under periodicity the remap folds its own scatter (`p2g.rs`).
         stages.push(pick(Stage::Remap, Stage::RemapTwoPhase));
         if contact {
             stages.push(Stage::RemapContact);
             if two_phase {
                 stages.push(Stage::WaterRemapContact);
             }
+        }
+        if periodic && contact {
+            stages.push(Stage::PeriodicSync);
         }
     } else {
         skipped.push("MUSL remap (numerics.mpm.scheme = usl)".to_string());
@@ -192,6 +214,9 @@ pub fn build_plan<const D: usize>(
         stages.push(Stage::WaterExchange);
     }
     stages.push(Stage::Move);
+    if periodic {
+        stages.push(Stage::PeriodicWrap);
+    }
     if contact {
         stages.push(Stage::Project);
     }

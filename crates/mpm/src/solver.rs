@@ -10,6 +10,7 @@ use crate::grid::Grid;
 use crate::health;
 use crate::materials::{self, MaterialModel};
 use crate::numerics::{MpmNumerics, Transfer};
+use crate::periodic::PeriodicGrid;
 use crate::plan::{build_plan, Plan};
 use crate::report;
 use crate::shape::Shape1;
@@ -47,6 +48,11 @@ pub struct Mpm<const D: usize> {
     // The boundaries: the rules and, per grid box, which nodes they act on.
     pub(crate) contact: Option<Contact<D>>,
     pub(crate) contact_cache: ContactCache<D>,
+    /// The periodic direction (`numerics.mpm.periodic`) and its ghost nodes.
+    pub(crate) periodic: Option<PeriodicGrid>,
+    /// `Σ m g·Δx` of the periodic wraps so far (J): the potential energy the wraps took out
+    /// of the positions ([`Solver::potential_energy_offset_j`]).
+    pub(crate) wrapped_potential_j: f64,
     // The constitutive update.
     pub(crate) smoothing: VolumetricSmoothing,
     /// Per-point zero state when no law carries state (keeps the parallel zip uniform).
@@ -84,6 +90,24 @@ impl<const D: usize> Mpm<D> {
         let dx = num
             .cell_size
             .unwrap_or(scene.dp * num.particles_per_direction as f64);
+        let periodic = match &num.periodic {
+            None => None,
+            Some(_) if two_phase.is_some() => {
+                return Err(SceneError::new(
+                    file,
+                    "numerics.mpm.periodic",
+                    "a periodic direction is not available with saturated soil (the water field is not wrapped)",
+                ))
+            }
+            Some(spec) => Some(PeriodicGrid::new(spec, dx, &scene.domain, file)?),
+        };
+        if let Some(p) = &periodic {
+            // Seeded points outside the period start at their image inside it (the grid box
+            // is the period; the driver's energy starts from these positions).
+            for x in store.position.iter_mut() {
+                *x = p.wrap_position(*x);
+            }
+        }
         let state_len = allocate_columns(&mut store, &models, &num, two_phase.as_ref());
         let k0 = match &two_phase {
             Some(tp) => {
@@ -133,6 +157,8 @@ impl<const D: usize> Mpm<D> {
             v_move: Vec::new(),
             contact_cache: ContactCache::new(contact.as_ref(), &num, dx),
             contact,
+            periodic,
+            wrapped_potential_j: 0.0,
             smoothing,
             water: two_phase.map(|setup| WaterState {
                 setup,
@@ -220,6 +246,9 @@ impl<const D: usize> Mpm<D> {
             Stage::WaterRemapContact => self.water_remap_contact(),
             Stage::ConstitutiveTwoPhase => self.constitutive_two_phase(dt),
             Stage::WaterExchange => self.water_exchange(dt),
+            Stage::PeriodicFold => self.periodic_fold(),
+            Stage::PeriodicSync => self.periodic_sync(),
+            Stage::PeriodicWrap => self.periodic_wrap(),
         }
         Ok(())
     }
@@ -292,6 +321,10 @@ impl<const D: usize> Solver<D> for Mpm<D> {
         self.steps += 1;
         self.dt_last = dt;
         Ok(())
+    }
+
+    fn potential_energy_offset_j(&self) -> f64 {
+        -self.wrapped_potential_j
     }
 
     /// Stage names, skipped terms and facts (`report.rs`), with `stage_wall_seconds`.
