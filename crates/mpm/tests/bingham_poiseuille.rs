@@ -116,3 +116,139 @@ fn plug_and_profile_match_the_steady_solution() {
         2.0 * y0
     );
 }
+
+/// Centre-line speed at time `t_end` of the transient plane Poiseuille flow of the
+/// Papanastasiou–Bingham law as run, `ρ ∂u/∂t = ρ g + ∂τ/∂y`, `τ = μ γ̇ + τy (1 − e^(−m|γ̇|)) sign γ̇`,
+/// u = 0 at the wall and ∂u/∂y = 0 on the centre line, from rest: finite volumes on 200
+/// cells over the half-width, backward Euler with the viscosity lagged (three Picard
+/// iterations per step), dt = 2·10⁻⁴ s (halving both changes u by < 10⁻⁴ relative;
+/// measured). Tends to the ideal plug speed ρ g (h − y0)²/(2μ) as m → ∞ and t → ∞.
+fn law_centre_speed(rho: f64, mu: f64, ty: f64, m: f64, g: f64, h: f64, t_end: f64) -> f64 {
+    let (n, dt) = (200, 2e-4);
+    let dy = h / n as f64;
+    let mut u = vec![0.0; n + 1];
+    for _ in 0..(t_end / dt).round() as usize {
+        let mut next = u.clone();
+        for _ in 0..3 {
+            let eta: Vec<f64> = (0..n)
+                .map(|k| {
+                    let a = ((next[k + 1] - next[k]) / dy).abs();
+                    if a > 1e-14 {
+                        mu + ty * (1.0 - (-m * a).exp()) / a
+                    } else {
+                        mu + ty * m
+                    }
+                })
+                .collect();
+            // Tridiagonal system for u_1..u_n (u_0 = 0 at the wall; u_n on the centre line
+            // has a half cell).
+            let (mut a, mut b, mut c, mut d) =
+                (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            for i in 1..=n {
+                let w = if i == n { 0.5 * dy } else { dy };
+                let (el, er) = (eta[i - 1] / dy, if i < n { eta[i] / dy } else { 0.0 });
+                let r = i - 1;
+                a[r] = if r == 0 { 0.0 } else { -el };
+                b[r] = rho * w / dt + el + er;
+                c[r] = -er;
+                d[r] = rho * w / dt * u[i] + rho * g * w;
+            }
+            for r in 1..n {
+                let f = a[r] / b[r - 1];
+                b[r] -= f * c[r - 1];
+                d[r] -= f * d[r - 1];
+            }
+            next[n] = d[n - 1] / b[n - 1];
+            for r in (0..n - 1).rev() {
+                next[r + 1] = (d[r] - c[r] * next[r + 2]) / b[r];
+            }
+        }
+        u = next;
+    }
+    u[n]
+}
+
+/// The verify family's channel (benchmarks `bingham_channel`: half-width H = 0.1 m, g = 2 m/s²
+/// along it, μ = 20 Pa·s, τy = frac ρ g H, m = 10, no-slip plates on grid lines) made periodic
+/// along x with a short period (0.1 m), run to `t_end`; returns the mean speed of the points
+/// within dp of the centre line and the points.
+fn periodic_channel(frac: f64, dp: f64, t_end: f64, numerics: &str) -> (f64, Mpm2) {
+    let (rho, mu, g, hh) = (1000.0, 20.0, 2.0, 0.1);
+    let ty = frac * rho * g * hh;
+    let json = format!(
+        r#"{{
+      "name": "channel", "dimension": 2, "gravity": [{g}, 0], "dp": {dp},
+      "domain": {{"min": [-0.3, -0.1], "max": [1.3, 0.3]}},
+      "materials": {{"mud": {{"density": {rho}, "rheology": {{"law": "bingham",
+          "viscosity": {mu}, "yield_stress": {ty}, "regularisation": 10.0}}}}}},
+      "bodies": [{{"shape": {{"box": {{"min": [0, 0], "max": [0.1, {}]}}}}, "material": "mud"}}],
+      "boundaries": [
+        {{"geometry": {{"polyline": {{"points": [[-0.3, 0], [1.3, 0]]}}}}}},
+        {{"geometry": {{"polyline": {{"points": [[1.3, {}], [-0.3, {}]]}}}}}}
+      ],
+      "end_time": 1.0,
+      "numerics": {{"mpm": {numerics}}}
+    }}"#,
+        2.0 * hh,
+        2.0 * hh,
+        2.0 * hh
+    );
+    let mut mpm = build(&scene2(&json));
+    run_until(&mut mpm, t_end, |_, _| {});
+    let s = mpm.store();
+    let (mut sum, mut k) = (0.0, 0.0);
+    for i in 0..s.len() {
+        if (s.position[i][1] - hh).abs() < dp {
+            sum += s.velocity[i][0];
+            k += 1.0;
+        }
+    }
+    (sum / k, mpm)
+}
+
+type Mpm2 = landslide_mpm::Mpm<2>;
+
+/// The numerics of the periodic channel tests: the period and pure FLIP (θ = 1). Why not the
+/// default θ = 0.999: its PIC share is lost every step, and the step of a viscous flow is the
+/// viscous bound `dt ∝ dx²/η`, so the share lost per unit time grows as 1/dx² while the
+/// particle-minus-interpolated velocity it removes shrinks as dx²: a drag that does not go
+/// away with resolution (measured, period 0.3 m, 1 s: −4.0 %, −7.7 %, −21 % at y0/H = 0.2,
+/// 0.5, 0.8 against the law's own speed, and −7.3 % at y0/H = 0.5 with dp halved).
+const PERIODIC: &str = r#"{"periodic": {"axis": 0, "min": 0.0, "max": 0.1}, "flip_fraction": 1.0}"#;
+
+/// Plug speed at 0.5 s within 3 % (issue 13's tolerance, set before running) of the law's
+/// own transient solution ([`law_centre_speed`]) at two resolutions, 8 and 16 cells across.
+fn plug_speed_within_3_percent(frac: f64, dps: &[f64]) -> Vec<f64> {
+    let t_end = 0.5;
+    let law = law_centre_speed(1000.0, 20.0, frac * 200.0, 10.0, 2.0, 0.1, t_end);
+    let mut errors = Vec::new();
+    for &dp in dps {
+        let (u, _) = periodic_channel(frac, dp, t_end, PERIODIC);
+        let err = u / law - 1.0;
+        eprintln!(
+            "y0/H {frac}, dp {dp}: centre speed {u:.5} m/s, law {law:.5} ({:+.2} %)",
+            err * 100.0
+        );
+        errors.push(err);
+    }
+    errors
+}
+
+#[test]
+fn periodic_channel_wide_plug_matches_the_law_at_two_resolutions() {
+    for frac in [0.2, 0.5] {
+        for e in plug_speed_within_3_percent(frac, &[0.0125, 0.00625]) {
+            assert!(e.abs() < 0.03, "y0/H {frac}: {:+.2} %", e * 100.0);
+        }
+    }
+}
+
+/// At y0/H = 0.8 the yielded layer (H − y0 = 0.02 m) is thinner than a cell at dp 0.0125
+/// (dx = 0.025 m), so only the finer grid is held to 3 %; the coarse one must be further off
+/// (the error converges).
+#[test]
+fn periodic_channel_narrow_yielded_layer_converges() {
+    let e = plug_speed_within_3_percent(0.8, &[0.0125, 0.00625]);
+    assert!(e[1].abs() < 0.03, "dp 0.00625: {:+.2} %", e[1] * 100.0);
+    assert!(e[0].abs() > e[1].abs(), "not converging: {e:?}");
+}

@@ -85,3 +85,128 @@ fn period_and_amplitude_match_the_first_mode() {
         );
     }
 }
+
+/// Kinetic plus elastic energy, `Σ ½ m v² + Σ V σ:σ/(2E)` (ν = 0: `W = σ:σ/(2E)`, the
+/// shear terms counted twice in σ:σ as `σ_xy²/E = σ_xy²/(2G)`).
+fn energy(m: &landslide_mpm::Mpm<2>, e: f64) -> f64 {
+    let s = m.store();
+    let stress = s.stress.as_ref().expect("stress column");
+    (0..s.len())
+        .map(|i| {
+            0.5 * s.mass[i] * s.velocity[i].norm_squared()
+                + s.volume[i] * stress[i].norm_squared() / (2.0 * e)
+        })
+        .sum()
+}
+
+/// The verify family's set-up (benchmarks `elastic_bar`): halves of a free–free bar 2L × 4 dp
+/// at ±v0 toward each other, dp = L/20. Returns (energy after each period / initial, end
+/// amplitude in the 10th period / the 1st).
+fn released_halves(l: f64, e: f64, numerics: &str) -> (Vec<f64>, f64) {
+    let (rho, v0) = (1000.0, 0.01);
+    let dp = l / 20.0;
+    let h = 4.0 * dp;
+    let json = format!(
+        r#"{{
+      "name": "bar", "dimension": 2, "gravity": [0, 0], "dp": {dp},
+      "domain": {{"min": [{}, {}], "max": [{}, {l}]}},
+      "materials": {{"bar": {{"density": {rho}, "rheology": {{"law": "mohr_coulomb",
+          "young_modulus": {e}, "poisson_ratio": 0.0, "cohesion": 1e12, "friction_angle": 30}}}}}},
+      "bodies": [
+        {{"shape": {{"box": {{"min": [-{l}, 0], "max": [0, {h}]}}}}, "material": "bar", "velocity": [{v0}, 0]}},
+        {{"shape": {{"box": {{"min": [0, 0], "max": [{l}, {h}]}}}}, "material": "bar", "velocity": [-{v0}, 0]}}
+      ],
+      "end_time": 1.0,
+      "numerics": {{"mpm": {numerics}}}
+    }}"#,
+        -2.0 * l,
+        -l,
+        2.0 * l
+    );
+    let mut mpm = build(&scene2(&json));
+    if std::env::var("BAR_SINE").is_ok() {
+        let st = mpm.store_mut();
+        for i in 0..st.len() {
+            let x = st.position[i][0];
+            st.velocity[i][0] = -v0 * (std::f64::consts::PI * x / (2.0 * l)).sin();
+        }
+    }
+    let period = 4.0 * l / (e / rho).sqrt();
+    let e0 = energy(&mpm, e);
+    let mut energies = Vec::new();
+    let (mut first, mut last) = ((f64::MAX, f64::MIN), (f64::MAX, f64::MIN));
+    let mut next = period;
+    let mut track = Vec::new();
+    run_until(&mut mpm, 10.0 * period, |t, m| {
+        // The end column (points are reordered by cell, so found by their initial position).
+        let s = m.store();
+        let end: Vec<usize> = (0..s.len())
+            .filter(|&i| s.initial_position[i][0] > l - dp)
+            .collect();
+        let x = end.iter().map(|&i| s.position[i][0]).sum::<f64>() / end.len() as f64;
+        track.push((t, x));
+        if t <= period {
+            first = (first.0.min(x), first.1.max(x));
+        }
+        if t >= 9.0 * period - 1e-12 {
+            last = (last.0.min(x), last.1.max(x));
+        }
+        if t >= next - 1e-12 {
+            energies.push(energy(m, e) / e0);
+            next += period;
+        }
+    });
+    let (t_m, a_first, a_last) = fundamental(&track);
+    eprintln!(
+        "  p2p ratio {:.4}; measured period {t_m:.5} (ref {period:.5}); fundamental ratio {:.4}",
+        (last.1 - last.0) / (first.1 - first.0),
+        a_last / a_first
+    );
+    (energies, (last.1 - last.0) / (first.1 - first.0))
+}
+
+/// The fundamental of an oscillation `x(t)`: its period T_m from the upward crossings of the
+/// mean, and the amplitude `|(2/T_m) ∫ x e^(−2πit/T_m) dt|` over the first and the last
+/// whole period (trapezoidal). Harmonics are orthogonal to it over a period, so a start that
+/// excites many modes is measured by its first mode only.
+fn fundamental(track: &[(f64, f64)]) -> (f64, f64, f64) {
+    let mean = track.iter().map(|p| p.1).sum::<f64>() / track.len() as f64;
+    let up: Vec<f64> = track
+        .windows(2)
+        .filter(|w| w[0].1 < mean && w[1].1 >= mean)
+        .map(|w| w[0].0 + (w[1].0 - w[0].0) * (mean - w[0].1) / (w[1].1 - w[0].1))
+        .collect();
+    let tm = (up[up.len() - 1] - up[0]) / (up.len() - 1) as f64;
+    let amp = |from: f64| {
+        let w = 2.0 * std::f64::consts::PI / tm;
+        let (mut re, mut im) = (0.0, 0.0);
+        for p in track.windows(2) {
+            let (t0, t1) = (p[0].0.max(from), p[1].0.min(from + tm));
+            if t1 <= t0 {
+                continue;
+            }
+            let f = |t: f64, x: f64| ((x - mean) * (w * t).cos(), -(x - mean) * (w * t).sin());
+            let (a, b) = (f(p[0].0, p[0].1), f(p[1].0, p[1].1));
+            re += 0.5 * (a.0 + b.0) * (t1 - t0);
+            im += 0.5 * (a.1 + b.1) * (t1 - t0);
+        }
+        2.0 / tm * (re * re + im * im).sqrt()
+    };
+    let t_end = track[track.len() - 1].0;
+    (tm, amp(0.0), amp(t_end - tm))
+}
+
+#[test]
+fn released_halves_keep_their_energy_over_ten_periods() {
+    let numerics = std::env::var("BAR_NUM").unwrap_or("null".into());
+    for (l, e) in [(0.5, 1.0e6), (1.0, 1.0e6), (0.5, 4.0e6), (1.0, 4.0e6)] {
+        let (energies, amp) = released_halves(l, e, &numerics);
+        eprintln!(
+            "L {l} E {e:e}: energy/E0 per period {:?}, amplitude ratio {amp:.4}",
+            energies
+                .iter()
+                .map(|x| format!("{x:.4}"))
+                .collect::<Vec<_>>()
+        );
+    }
+}

@@ -4,8 +4,9 @@
 //! summary's physics). Reference: the uninterrupted run itself; tolerance: none (bit for
 //! bit). Over the solver's paths: a Drucker–Prager collapse (plastic state, friction
 //! boundary, FLIP/PIC, reorder cadence 3), a Bingham slump with APIC (affine column, EOS
-//! law), a 3D elastoplastic block and a saturated sand wedge under water (two-phase, wave
-//! probes); k early, between output times and near the end.
+//! law), a 3D elastoplastic block, a saturated sand wedge under water (two-phase, wave
+//! probes) and a periodic body-force channel (the wraps' potential energy is solver
+//! state); k early, between output times and near the end.
 
 mod common;
 use common::*;
@@ -89,4 +90,23 @@ fn a_submerged_soil_and_water_scene_resumes_bit_for_bit() {
     const STOPS: [u64; 3] = [1, 45, 150];
     let json = SUBMERGED_WEDGE.replace("DP", "0.01").replace("END", "0.06");
     check(scene2(&json), &STOPS, "wedge");
+}
+
+#[test]
+fn a_periodic_channel_resumes_bit_for_bit() {
+    // The wraps' potential energy is solver state: the energy log after the resume must
+    // continue from it (energy.csv is compared byte for byte).
+    let json = r#"{
+      "name": "channel", "dimension": 2, "gravity": [4.0, 0.0], "dp": 0.02,
+      "domain": {"min": [-0.3, -0.1], "max": [1.3, 0.3]},
+      "materials": {"fluid": {"density": 1000.0, "rheology": {"law": "newtonian", "viscosity": 1.0}}},
+      "bodies": [{"shape": {"box": {"min": [0.0, 0.0], "max": [0.32, 0.2]}}, "material": "fluid", "phase": "soil"}],
+      "boundaries": [
+        {"name": "bottom", "geometry": {"polyline": {"points": [[-0.3, 0.0], [1.3, 0.0]]}}},
+        {"name": "top", "geometry": {"polyline": {"points": [[1.3, 0.2], [-0.3, 0.2]]}}}
+      ],
+      "end_time": 0.3, "output": {"interval": 0.05},
+      "numerics": {"mpm": {"periodic": {"axis": 0, "min": 0.0, "max": 0.32}}}
+    }"#;
+    check(scene2(json), &[1, 200, 400], "channel");
 }
