@@ -10,6 +10,14 @@
 //! Tolerances, set before running: every row's mean velocity within 5 % of u_max of the
 //! reference; the plug width (band where u ≥ 0.98 u_max) within two dp of the reference's,
 //! and within three dp of the ideal 2 y0 plus the reference's 0.98 band.
+//!
+//! The periodic channel (`numerics.mpm.periodic`; the verify family `bingham-channel`):
+//! half-width 0.1 m, g = 2 m/s², μ = 20 Pa·s, m = 10, y0/H = 0.2, 0.5, 0.8, at 8 and 16
+//! cells across. Reference: the transient solution of the same regularised law at the same
+//! time ([`law_centre_speed`], a converged 1D solve), not the ideal plug speed: at m = 10 the
+//! regularisation itself moves the plug by +0.6 %, +3.8 % and +40 % at 1 s (y0/H = 0.2, 0.5,
+//! 0.8; +0.06/+0.16/+4.0 % at m = 100, +0.01/−0.2/+0.4 % at m = 1000, from the same solve).
+//! Tolerance, set before running: 3 % (issue 13).
 
 mod common;
 use common::*;
