@@ -338,23 +338,54 @@ fn elastic_bar(l: f64, e: f64) -> Case {
             {"shape": {"box": {"min": [0.0, 0.0], "max": [l, h]}}, "material": "bar", "phase": "soil", "velocity": [-v0, 0.0]}
         ],
         "end_time": 10.0 * period, "output": {"interval": period / 40.0, "vtk": false}, "rest": {"enabled": false},
-        "probes": {"direction": [1.0, 0.0], "tracked": [{"name": "end", "initial_position": [l, 0.5 * h]}]}
+        "probes": {"direction": [1.0, 0.0], "tracked": [{"name": "end", "initial_position": [l, 0.5 * h]}]},
+        // MPM: pure FLIP. The default blend θ = 0.999 loses its PIC share every step (chosen
+        // to damp grid-scale ringing in landslides; crates/mpm docs); here that takes 5 % of
+        // the energy in ten periods, all from the higher harmonics of the released halves,
+        // while θ = 1 keeps it within 1 % (crates/mpm/tests/elastic_bar.rs).
+        "numerics": {"mpm": {"flip_fraction": 1.0}}
     });
-    let amplitude = move |o: &RunOutputs, from: f64, to: f64| -> Result<f64, String> {
+    // The first mode's amplitude: |(2/T_m) ∫ (x − x̄) e^(−2πit/T_m) dt| over one measured
+    // period T_m (trapezoidal). Why not the peak-to-peak: released halves start a square
+    // velocity wave, all odd modes at once, and the grid's dispersion (the 3rd, 5th… harmonics
+    // run at other speeds on 20 cells) rounds the triangle's corners without taking energy
+    // (measured in MPM at θ = 1: energy within 1 %, peak-to-peak −5 %); the harmonics are
+    // orthogonal to the fundamental over a period, so this measures the first mode alone.
+    let fundamental = move |o: &RunOutputs, from: f64, tm: f64| -> Result<f64, String> {
         let t = o.column("time_s")?;
         let x = o.column("end_x_m")?;
-        let w: Vec<f64> = t
+        let inside: Vec<(f64, f64)> = t
             .iter()
             .zip(&x)
-            .filter(|(tt, _)| **tt >= from && **tt <= to)
-            .map(|(_, v)| *v)
+            .filter(|(tt, _)| **tt >= from - 1e-12 && **tt <= from + tm + 1e-12)
+            .map(|(tt, v)| (*tt, *v))
             .collect();
-        if w.len() < 10 {
-            return Err(format!("{} samples in [{from:.3}, {to:.3}] s", w.len()));
+        if inside.len() < 10 {
+            return Err(format!(
+                "{} samples in [{from:.3}, {:.3}] s",
+                inside.len(),
+                from + tm
+            ));
         }
-        let hi = w.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let lo = w.iter().cloned().fold(f64::INFINITY, f64::min);
-        Ok(hi - lo)
+        let mean = inside.iter().map(|p| p.1).sum::<f64>() / inside.len() as f64;
+        let w = 2.0 * std::f64::consts::PI / tm;
+        let (mut re, mut im) = (0.0, 0.0);
+        for p in inside.windows(2) {
+            let dt = p[1].0 - p[0].0;
+            let f =
+                |(tt, v): (f64, f64)| ((v - mean) * (w * tt).cos(), -(v - mean) * (w * tt).sin());
+            let (a, b) = (f(p[0]), f(p[1]));
+            re += 0.5 * (a.0 + b.0) * dt;
+            im += 0.5 * (a.1 + b.1) * dt;
+        }
+        Ok(2.0 / tm * (re * re + im * im).sqrt())
+    };
+    let measured_period = |o: &RunOutputs| -> Result<f64, String> {
+        let up = upward_crossings(&o.column("time_s")?, &o.column("end_x_m")?);
+        if up.len() < 3 {
+            return Err(format!("{} upward crossings, need 3", up.len()));
+        }
+        Ok((up[up.len() - 1] - up[0]) / (up.len() - 1) as f64)
     };
     Case {
         family: "elastic-bar",
@@ -369,21 +400,19 @@ fn elastic_bar(l: f64, e: f64) -> Case {
                 Tolerance::Relative(0.02),
                 move |o| {
                     no_blow_up(o)?;
-                    let up = upward_crossings(&o.column("time_s")?, &o.column("end_x_m")?);
-                    if up.len() < 3 {
-                        return Err(format!("{} upward crossings, need 3", up.len()));
-                    }
-                    Ok((up[up.len() - 1] - up[0]) / (up.len() - 1) as f64)
+                    measured_period(o)
                 },
             ),
             metric(
-                "end amplitude in the 10th period / the 1st",
+                "end's first-mode amplitude in the last period / the 1st",
                 1.0,
-                "linear elasticity conserves energy (∝ amplitude²); ±0.5 % ≈ energy ±1 % (issue 13)",
+                "linear elasticity conserves each mode's energy (∝ amplitude²); ±0.5 % ≈ energy ±1 % (issue 13)",
                 Tolerance::Relative(0.005),
                 move |o| {
                     no_blow_up(o)?;
-                    Ok(amplitude(o, 9.0 * period, 10.0 * period)? / amplitude(o, 0.0, period)?)
+                    let tm = measured_period(o)?;
+                    let t_end = *o.column("time_s")?.last().ok_or("no samples")?;
+                    Ok(fundamental(o, t_end - tm, tm)? / fundamental(o, 0.0, tm)?)
                 },
             ),
         ],
@@ -411,7 +440,10 @@ fn bingham_channel(frac: f64, dp: f64) -> Case {
         "probes": {"direction": [1.0, 0.0], "tracked": [{"name": "centre", "initial_position": [0.15, hh]}]},
         "numerics": {
             "sph": {"hydrostatic_init": false, "periodic": {"axis": 0, "min": 0.0, "max": 0.3}},
-            "mpm": {"periodic": {"axis": 0, "min": 0.0, "max": 0.3}}
+            // MPM: pure FLIP. The default θ = 0.999 loses its PIC share every step, and at the
+            // viscous step (dt ∝ dx²/η) that is a drag that does not go away with resolution:
+            // −4 to −21 % against the law's own plug speed (crates/mpm/tests/bingham_poiseuille.rs).
+            "mpm": {"periodic": {"axis": 0, "min": 0.0, "max": 0.3}, "flip_fraction": 1.0}
         }
     });
     Case {

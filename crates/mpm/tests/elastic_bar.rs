@@ -8,6 +8,8 @@
 //! Elastic law: Mohr–Coulomb with a cohesion so large (1e12 Pa) that it never yields.
 //! Tolerances, set before running: period within 2 %, end-displacement amplitude within 5 %
 //! (coarse grid: 20 cells along the bar).
+//!
+//! Second test: the verify family's released halves for ten periods (below).
 
 mod common;
 use common::*;
@@ -100,9 +102,12 @@ fn energy(m: &landslide_mpm::Mpm<2>, e: f64) -> f64 {
 }
 
 /// The verify family's set-up (benchmarks `elastic_bar`): halves of a free–free bar 2L × 4 dp
-/// at ±v0 toward each other, dp = L/20. Returns (energy after each period / initial, end
-/// amplitude in the 10th period / the 1st).
-fn released_halves(l: f64, e: f64, numerics: &str) -> (Vec<f64>, f64) {
+/// at ±v0 toward each other, dp = L/20, for ten periods. Returns each period's mean energy
+/// over the initial one (a mean, not a snapshot: a snapshot reads the phase of the dispersed
+/// harmonics, whose kinetic/elastic split the point quadrature weighs slightly differently;
+/// snapshots at the period ends measured 0.9900–1.0034 at θ = 1), the peak-to-peak ratio and the first-mode ratio ([`fundamental`])
+/// of the end column's motion, last period over the first.
+fn released_halves(l: f64, e: f64, numerics: &str) -> (Vec<f64>, f64, f64) {
     let (rho, v0) = (1000.0, 0.01);
     let dp = l / 20.0;
     let h = 4.0 * dp;
@@ -124,19 +129,13 @@ fn released_halves(l: f64, e: f64, numerics: &str) -> (Vec<f64>, f64) {
         2.0 * l
     );
     let mut mpm = build(&scene2(&json));
-    if std::env::var("BAR_SINE").is_ok() {
-        let st = mpm.store_mut();
-        for i in 0..st.len() {
-            let x = st.position[i][0];
-            st.velocity[i][0] = -v0 * (std::f64::consts::PI * x / (2.0 * l)).sin();
-        }
-    }
     let period = 4.0 * l / (e / rho).sqrt();
     let e0 = energy(&mpm, e);
     let mut energies = Vec::new();
     let (mut first, mut last) = ((f64::MAX, f64::MIN), (f64::MAX, f64::MIN));
     let mut next = period;
     let mut track = Vec::new();
+    let (mut sum, mut t_prev) = (0.0, 0.0);
     run_until(&mut mpm, 10.0 * period, |t, m| {
         // The end column (points are reordered by cell, so found by their initial position).
         let s = m.store();
@@ -151,18 +150,20 @@ fn released_halves(l: f64, e: f64, numerics: &str) -> (Vec<f64>, f64) {
         if t >= 9.0 * period - 1e-12 {
             last = (last.0.min(x), last.1.max(x));
         }
+        sum += energy(m, e) / e0 * (t - t_prev);
+        t_prev = t;
         if t >= next - 1e-12 {
-            energies.push(energy(m, e) / e0);
+            energies.push(sum / period);
+            sum = 0.0;
             next += period;
         }
     });
-    let (t_m, a_first, a_last) = fundamental(&track);
-    eprintln!(
-        "  p2p ratio {:.4}; measured period {t_m:.5} (ref {period:.5}); fundamental ratio {:.4}",
+    let (_, a_first, a_last) = fundamental(&track);
+    (
+        energies,
         (last.1 - last.0) / (first.1 - first.0),
-        a_last / a_first
-    );
-    (energies, (last.1 - last.0) / (first.1 - first.0))
+        a_last / a_first,
+    )
 }
 
 /// The fundamental of an oscillation `x(t)`: its period T_m from the upward crossings of the
@@ -196,17 +197,32 @@ fn fundamental(track: &[(f64, f64)]) -> (f64, f64, f64) {
     (tm, amp(0.0), amp(t_end - tm))
 }
 
+/// Ten periods of the released halves over 2 lengths × 2 moduli. Tolerances, set before
+/// running (issue 13): with pure FLIP (θ = 1) every period's mean energy within 1 % of the
+/// initial one and the first mode's amplitude within 0.5 %; with the default θ = 0.999
+/// the first mode within 0.5 % too (its PIC share takes the energy of the higher harmonics:
+/// measured −5 % of the total in ten periods, which is why the verify family names θ = 1).
+/// The peak-to-peak ratio is printed, not held: the grid's dispersion of the harmonics
+/// lowers it by 5 % even at θ = 1 with the energy kept.
 #[test]
-fn released_halves_keep_their_energy_over_ten_periods() {
-    let numerics = std::env::var("BAR_NUM").unwrap_or("null".into());
+fn released_halves_keep_their_energy_and_first_mode_over_ten_periods() {
     for (l, e) in [(0.5, 1.0e6), (1.0, 1.0e6), (0.5, 4.0e6), (1.0, 4.0e6)] {
-        let (energies, amp) = released_halves(l, e, &numerics);
-        eprintln!(
-            "L {l} E {e:e}: energy/E0 per period {:?}, amplitude ratio {amp:.4}",
-            energies
-                .iter()
-                .map(|x| format!("{x:.4}"))
-                .collect::<Vec<_>>()
-        );
+        for (numerics, hold_energy) in [(r#"{"flip_fraction": 1.0}"#, true), ("null", false)] {
+            let (energies, p2p, first_mode) = released_halves(l, e, numerics);
+            let worst = energies.iter().map(|x| (x - 1.0).abs()).fold(0.0, f64::max);
+            eprintln!(
+                "L {l} E {e:e} {numerics}: energy/E0 {:.5}..{:.5} (worst {:.3} %), first mode {first_mode:.4}, peak-to-peak {p2p:.4}",
+                energies.iter().cloned().fold(f64::MAX, f64::min),
+                energies.iter().cloned().fold(f64::MIN, f64::max),
+                worst * 100.0
+            );
+            assert!(
+                (first_mode - 1.0).abs() < 0.005,
+                "L {l} E {e} {numerics}: first mode {first_mode}"
+            );
+            if hold_energy {
+                assert!(worst < 0.01, "L {l} E {e} {numerics}: energy {energies:?}");
+            }
+        }
     }
 }
