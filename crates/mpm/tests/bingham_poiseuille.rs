@@ -14,9 +14,10 @@
 //! The periodic channel (`numerics.mpm.periodic`; the verify family `bingham-channel`):
 //! half-width 0.1 m, g = 2 m/s², μ = 20 Pa·s, m = 10, y0/H = 0.2, 0.5, 0.8, at 8 and 16
 //! cells across. Reference: the transient solution of the same regularised law at the same
-//! time ([`law_centre_speed`], a converged 1D solve), not the ideal plug speed: at m = 10 the
-//! regularisation itself moves the plug by +0.6 %, +3.8 % and +40 % at 1 s (y0/H = 0.2, 0.5,
-//! 0.8; +0.06/+0.16/+4.0 % at m = 100, +0.01/−0.2/+0.4 % at m = 1000, from the same solve).
+//! time ([`law_centre_speed`], a converged 1D solve), not the ideal plug speed, because the
+//! law's own plug speed differs from it: at 1 s by −0.06/+3.8/+40 % (y0/H = 0.2/0.5/0.8) at
+//! m = 10, −0.6/+0.2/+4.0 % at m = 100, −0.7/−0.2/+0.4 % at m = 1000 (steady: +0.6/+4.0/+40,
+//! +0.06/+0.4/+4.0, +0.01/+0.04/+0.4 %; the negative ones are the flow still accelerating).
 //! Tolerance, set before running: 3 % (issue 13).
 
 mod common;
