@@ -51,6 +51,13 @@
 //! 10. checks: a NaN, a non-positive volume or a point outside the scene domain stops the run
 //!     with the point's id; points are never deleted.
 //!
+//! With a periodic direction (`numerics.mpm.periodic`, [`periodic`]) three stages join:
+//! after P2G the ghost nodes past the period's ends are folded onto their images (mass,
+//! momentum and force summed, then copied back; the MUSL remap folds its momenta too), before
+//! each gather the ghosts are given their images' state again, and after the move points
+//! past an end re-enter at the other, the potential energy of the jump kept for the energy
+//! check (`Solver::potential_energy_offset_j`). The period is a whole number of cells.
+//!
 //! The boundary geometry (which nodes are in a boundary's band, with which normals) is
 //! evaluated once per node and step and reused by the three contact passes and the projection.
 //!
@@ -76,6 +83,8 @@
 //!   and the per-grid-box cache the passes and the projection read.
 //! * `g2p.rs`: G2P (6), the move and the projection of points onto boundaries (9).
 //! * `constitutive.rs`: stage 8 with the volumetric smoothing and the bulk viscosity.
+//! * [`periodic`]: `numerics.mpm.periodic`, its checks, the ghost ↔ image pairs of the grid
+//!   box, the fold, the sync and the wrap of the points.
 //! * `timestep.rs`: the time-step rule (below). `report.rs`: the method report (facts, stage
 //!   times) and the heap figure.
 //!

@@ -36,6 +36,12 @@ pub fn scene_facts(
     facts.insert("cfl".into(), num.cfl.into());
     facts.insert("damping".into(), num.damping.into());
     facts.insert("initial_stress".into(), format!("{initial:?}").into());
+    if let Some(p) = &num.periodic {
+        facts.insert(
+            "periodic".into(),
+            serde_json::json!({"axis": p.axis, "min": p.min, "max": p.max}),
+        );
+    }
     for m in models {
         facts.insert(format!("wave_speed_m_s.{}", m.name), m.wave_speed.into());
     }

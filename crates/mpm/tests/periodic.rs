@@ -153,3 +153,60 @@ fn a_channel_does_not_see_where_its_period_starts_or_its_length() {
     assert!((on / off - 1.0).abs() < 1e-9, "{on} vs {off}");
     assert!((on / long - 1.0).abs() < 1e-9, "{on} vs {long}");
 }
+
+/// The three periodic stages are in the plan only with a periodic direction (fold after P2G,
+/// sync before G2P and after the remap contact, wrap after the move), and a saturated soil
+/// (whose water field is not wrapped) is refused with a one-line error naming the path.
+#[test]
+fn periodic_stages_only_when_asked_and_refused_with_saturated_soil() {
+    use landslide_mpm::Stage;
+    let channel = |periodic: bool, pore: &str, water: &str| {
+        let num = if periodic {
+            r#"{"periodic": {"axis": 0, "min": 0.0, "max": 0.1}}"#
+        } else {
+            "null"
+        };
+        format!(
+            r#"{{
+          "name": "plan", "dimension": 2, "gravity": [0.0, -9.81], "dp": 0.0125,
+          "domain": {{"min": [-0.1, -0.1], "max": [0.3, 0.3]}},
+          "materials": {{"water": {{"density": 1000.0, "rheology": {{"law": "newtonian", "viscosity": 0.001}}}},
+              "sand": {{"density": 2000.0, {pore} "rheology": {{"law": "mohr_coulomb",
+              "young_modulus": 1e6, "poisson_ratio": 0.3, "cohesion": 0.0, "friction_angle": 30.0}}}}}},
+          {water}
+          "bodies": [{{"shape": {{"box": {{"min": [0, 0], "max": [0.1, 0.05]}}}}, "material": "sand"}}],
+          "boundaries": [{{"geometry": {{"polyline": {{"points": [[-0.1, 0], [0.3, 0]]}}}}}}],
+          "end_time": 0.1,
+          "numerics": {{"mpm": {num}}}
+        }}"#
+        )
+    };
+    let stages = |json: &str| build(&scene2(json)).stages().to_vec();
+    let plain = stages(&channel(false, "", ""));
+    let with = stages(&channel(true, "", ""));
+    let periodic = [
+        Stage::PeriodicFold,
+        Stage::PeriodicSync,
+        Stage::PeriodicWrap,
+    ];
+    assert!(plain.iter().all(|s| !periodic.contains(s)), "{plain:?}");
+    let at = |s: Stage| with.iter().position(|&x| x == s).unwrap();
+    assert_eq!(at(Stage::PeriodicFold), at(Stage::P2g) + 1, "{with:?}");
+    assert_eq!(at(Stage::PeriodicSync), at(Stage::G2p) - 1, "{with:?}");
+    assert_eq!(at(Stage::PeriodicWrap), at(Stage::Move) + 1, "{with:?}");
+    assert_eq!(with.last(), Some(&Stage::Check));
+    let syncs = with.iter().filter(|&&s| s == Stage::PeriodicSync).count();
+    assert_eq!(syncs, 2, "{with:?}");
+    let pore = r#""pore_water": {"porosity": 0.4, "hydraulic_conductivity": 1e-4},"#;
+    let water = r#""water": {"material": "water", "level": 0.08, "region": {"min": [0.0, 0.0], "max": [0.1, 0.1]}},"#;
+    let scene = scene2(&channel(true, pore, water));
+    let store = landslide_core::seed_particles(&scene).unwrap();
+    let e = landslide_mpm::Mpm::new(&scene, store)
+        .err()
+        .expect("refused");
+    let line = e.to_string();
+    assert!(
+        line.starts_with("test.json: numerics.mpm.periodic: ") && !line.contains('\n'),
+        "{line}"
+    );
+}
