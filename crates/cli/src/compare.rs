@@ -632,7 +632,8 @@ fn snapshot_panels(runs: &[RunData], with_source: bool) -> Result<Vec<SnapshotPa
                     }),
                 })
                 .flatten();
-            // A 3D side view says where its terrain line was cut.
+            // A 3D side view says where its terrain line was cut (rounded first: −0.3 would
+            // print as "−0").
             let cut = match (&outline, with_source) {
                 (
                     Some(Outline {
@@ -640,7 +641,7 @@ fn snapshot_panels(runs: &[RunData], with_source: bool) -> Result<Vec<SnapshotPa
                     }),
                     false,
                 ) => {
-                    format!(", terrain at y = {:.0} m", y + 0.0)
+                    format!(", terrain at y = {:.0} m", y.round() + 0.0)
                 }
                 _ => String::new(),
             };

@@ -466,7 +466,9 @@ fn plot_snapshot_to(
             (rest.clone(), rest.clone())
         };
         let caption = match outline.and_then(|o| o.section_y) {
-            Some(y) if *axes == (0, 2) => format!("{caption}, terrain at y = {:.0} m", y + 0.0),
+            Some(y) if *axes == (0, 2) => {
+                format!("{caption}, terrain at y = {:.0} m", y.round() + 0.0)
+            }
             _ => caption.to_string(),
         };
         scatter_view(
