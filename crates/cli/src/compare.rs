@@ -169,7 +169,8 @@ impl RunData {
         let s = &self.summary;
         match name {
             "runout_m" => s.runout_m,
-            "runout_p995_m" => s.runout_p995_m,
+            // Folders written before summary.json had it: the same quantity from series.csv.
+            "runout_p995_m" => s.runout_p995_m.or_else(|| self.robust_runout_from_series()),
             "front_position_m" => s.front_position_m,
             "peak_speed_m_s" => Some(s.peak_speed_m_s),
             "peak_speed_time_s" => Some(s.peak_speed_time_s),
@@ -177,6 +178,12 @@ impl RunData {
             _ => None,
         }
         .filter(|x| x.is_finite())
+    }
+
+    /// `front_p995_m` of the last series row minus the first.
+    fn robust_runout_from_series(&self) -> Option<f64> {
+        let f = self.series.column("front_p995_m")?;
+        Some(f.last()? - f.first()?).filter(|x| x.is_finite())
     }
 
     /// A tracked point's metric: `runout_m` = final displacement along x (the slide

@@ -159,6 +159,9 @@ fn compare_finds_the_shipped_reference_from_the_scene_name() {
     copy_dir(&d.join("sph"), &lab);
     let mut s = summary(&lab);
     s["scene"] = serde_json::json!("aso-lab-2d");
+    // A summary from before runout_p995_m existed: compare takes it from series.csv.
+    let robust = s["runout_p995_m"].as_f64().unwrap();
+    s.as_object_mut().unwrap().remove("runout_p995_m");
     std::fs::write(lab.join("summary.json"), s.to_string()).unwrap();
     // No snapshot in the folder: the side-by-side panel says so instead of failing.
     std::fs::remove_dir_all(lab.join("vtk")).unwrap();
@@ -172,6 +175,14 @@ fn compare_finds_the_shipped_reference_from_the_scene_name() {
     assert_eq!((cells[1].as_str(), cells[2].as_str()), ("65.00", "70.30"));
     let cells = row(&md, "time of peak speed (s)");
     assert_eq!(cells[2], "7.500");
+    // Printed to 4 significant digits (tolerance 5e-4 relative, as above).
+    let shown: f64 = row(&md, "robust runout, 99.5th percentile (m)")[3]
+        .parse()
+        .unwrap();
+    assert!(
+        (shown - robust).abs() <= 5e-4 * robust.abs(),
+        "{shown} vs {robust}"
+    );
     assert!(
         md.contains("- SPH dp 0.02 m: no VTK snapshot in the folder"),
         "{md}"
