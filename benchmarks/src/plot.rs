@@ -12,13 +12,6 @@ use std::path::Path;
 /// Smallest error drawn: an exact hit would sit at −∞ on a log axis.
 const ERROR_FLOOR: f64 = 1e-4;
 
-const COLOURS: [RGBColor; 4] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-];
-
 /// One plotted point: (wall time s, |relative runout error|, dp m).
 pub type ErrorPoint = (f64, f64, f64);
 
@@ -141,7 +134,7 @@ pub fn error_vs_time(
         if pts.is_empty() {
             continue;
         }
-        let colour = COLOURS[k % COLOURS.len()];
+        let colour = landslide_report::plotting::categorical(k);
         chart
             .draw_series(LineSeries::new(
                 pts.iter().map(|&(t, e, _)| (t, e)),
@@ -168,13 +161,7 @@ pub fn error_vs_time(
             }))
             .map_err(|e| err(e.to_string()))?;
     }
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", 15))
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
+    landslide_report::plotting::draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
         .map_err(|e| err(e.to_string()))?;
     root.present().map_err(|e| err(e.to_string()))?;
     Ok(true)
@@ -196,17 +183,17 @@ mod tests {
 
     #[test]
     fn draws_a_png_for_synthetic_runs() {
-        let mk = |method: &str, dp: f64, runout: f64, wall: f64| RunRecord {
-            case: "c".into(),
-            method: method.into(),
-            dp,
-            run_dir: String::new(),
-            status: RunStatus::Completed,
-            summary: Some(Summary {
-                runout_m: Some(runout),
-                wall_time_s: Some(wall),
-                ..Default::default()
-            }),
+        let mk = |method: &str, dp: f64, runout: f64, wall: f64| {
+            RunRecord::completed(
+                "c",
+                method,
+                dp,
+                Summary {
+                    runout_m: Some(runout),
+                    wall_time_s: Some(wall),
+                    ..Default::default()
+                },
+            )
         };
         let recs = vec![
             mk("sph", 2.0, 90.0, 1.0),

@@ -169,6 +169,20 @@ pub struct RunRecord {
 }
 
 impl RunRecord {
+    /// A completed run of `case` by `method` at `dp` with `summary` and no folder: the record
+    /// the report tests build their tables and plots from.
+    #[cfg(test)]
+    pub fn completed(case: &str, method: &str, dp: f64, summary: Summary) -> Self {
+        Self {
+            case: case.into(),
+            method: method.into(),
+            dp,
+            run_dir: String::new(),
+            status: RunStatus::Completed,
+            summary: Some(summary),
+        }
+    }
+
     /// A completed run with a finite value of `metric`.
     pub fn value(&self, metric: &str) -> Option<f64> {
         match self.status {

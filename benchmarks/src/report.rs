@@ -321,13 +321,11 @@ mod tests {
     use landslide_report::reference::RefMetric;
 
     fn rec(case: &str, method: &str, dp: f64, runout: f64, wall: f64) -> RunRecord {
-        RunRecord {
-            case: case.into(),
-            method: method.into(),
+        RunRecord::completed(
+            case,
+            method,
             dp,
-            run_dir: String::new(),
-            status: RunStatus::Completed,
-            summary: Some(Summary {
+            Summary {
                 runout_m: Some(runout),
                 wall_time_s: Some(wall),
                 peak_speed_m_s: Some(14.0),
@@ -337,8 +335,8 @@ mod tests {
                 end_time_s: Some(120.0),
                 stopped_by: Some("rest".into()),
                 ..Default::default()
-            }),
-        }
+            },
+        )
     }
 
     #[test]

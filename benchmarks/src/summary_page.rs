@@ -196,21 +196,19 @@ mod tests {
     use crate::records::Summary;
 
     fn record(case: &str, method: &str, dp: f64, runout: f64, speed: f64) -> RunRecord {
-        RunRecord {
-            case: case.into(),
-            method: method.into(),
+        RunRecord::completed(
+            case,
+            method,
             dp,
-            run_dir: String::new(),
-            status: RunStatus::Completed,
-            summary: Some(Summary {
+            Summary {
                 runout_m: Some(runout),
                 runout_p995_m: Some(runout - 5.0),
                 peak_speed_m_s: Some(speed),
                 wall_time_s: Some(10.0 / dp),
                 stopped_by: Some("rest".into()),
                 ..Summary::default()
-            }),
-        }
+            },
+        )
     }
 
     /// Errors against a synthetic reference (runout 100 m field, peak speed 10 m/s), at the

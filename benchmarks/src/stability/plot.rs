@@ -234,18 +234,8 @@ pub fn draw_energy(
         .map_err(|e| anyhow::anyhow!("{e}"))?
         .label(format!("health bound +{:.0} %", 100.0 * bound))
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], RED));
-    let palette = [
-        RGBColor(31, 119, 180),
-        RGBColor(255, 127, 14),
-        RGBColor(44, 160, 44),
-        RGBColor(148, 103, 189),
-        RGBColor(140, 86, 75),
-        RGBColor(227, 119, 194),
-        RGBColor(127, 127, 127),
-        RGBColor(188, 189, 34),
-    ];
     for (k, (name, pts)) in data.iter().enumerate() {
-        let col = palette[k % palette.len()];
+        let col = landslide_report::plotting::categorical(k);
         chart
             .draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
             .map_err(|e| anyhow::anyhow!("{e}"))?

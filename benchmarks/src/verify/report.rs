@@ -153,10 +153,9 @@ fn draw_family(family: &str, rows: &[&Row], path: &Path) -> Result<bool, String>
     let mut quantities: Vec<&str> = rows.iter().map(|r| r.quantity.as_str()).collect();
     quantities.sort();
     quantities.dedup();
-    for (method, colour) in [
-        ("sph", RGBColor(31, 119, 180)),
-        ("mpm", RGBColor(214, 39, 40)),
-    ] {
+    for (method, colour) in
+        ["sph", "mpm"].map(|m| (m, landslide_report::plotting::method_colour(m)))
+    {
         for (k, q) in quantities.iter().enumerate() {
             let mine: Vec<(f64, f64)> = pts
                 .iter()

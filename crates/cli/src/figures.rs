@@ -13,19 +13,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
-/// Tableau-10 colours: one per run.
-pub const COLOURS: [RGBColor; 6] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-    RGBColor(255, 127, 14),
-    RGBColor(140, 86, 75),
-];
-
-pub fn colour(k: usize) -> RGBColor {
-    COLOURS[k % COLOURS.len()]
-}
+/// One colour per run, in the shared categorical order.
+pub use landslide_report::plotting::categorical as colour;
 
 /// One curve: label, colour, points; `pale` draws it thin and pale (e.g. an initial profile).
 pub struct Curve {
@@ -161,14 +150,8 @@ fn draw_panel(
                 .legend(|(x, y)| Cross::new((x + 10, y), 5, BLACK.stroke_width(2)));
         }
     }
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", 15))
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .position(legend_corner(p, (x0, x1), y))
-        .draw()
-        .map_err(err(path))?;
+    landslide_report::plotting::draw_legend(&mut chart, legend_corner(p, (x0, x1), y))
+        .map_err(|e| format!("{}: cannot draw: {e}", path.display()))?;
     Ok(())
 }
 
@@ -192,23 +175,32 @@ fn legend_corner(p: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Serie
     }
 }
 
-/// Panels stacked vertically, one PNG.
+/// Line panels stacked vertically, one PNG.
 pub fn lines(panels: &[Panel], title: &str, path: &Path) -> Result<(), String> {
-    crate::plot::atomic_png(path, |tmp| lines_to(panels, title, tmp))
+    stacked(panels, 380, title, path, draw_panel)
 }
 
-/// Panels stacked vertically, one PNG.
-fn lines_to(panels: &[Panel], title: &str, path: &Path) -> Result<(), String> {
-    register_font()?;
-    let n = panels.len().max(1);
-    let root = BitMapBackend::new(path, (1200, 380 * n as u32 + 50)).into_drawing_area();
-    root.fill(&WHITE).map_err(err(path))?;
-    let root = root.titled(title, ("sans-serif", 26)).map_err(err(path))?;
-    for (area, p) in root.split_evenly((n, 1)).iter().zip(panels) {
-        draw_panel(area, p, path)?;
-    }
-    root.present().map_err(err(path))?;
-    Ok(())
+/// `panels` stacked vertically in a 1200-pixel-wide PNG written atomically at `path`, each
+/// `panel_h` pixels high and drawn by `draw`, under one `title`.
+fn stacked<P>(
+    panels: &[P],
+    panel_h: u32,
+    title: &str,
+    path: &Path,
+    draw: impl Fn(&DrawingArea<BitMapBackend<'_>, Shift>, &P, &Path) -> Result<(), String>,
+) -> Result<(), String> {
+    crate::plot::atomic_png(path, |tmp| {
+        register_font()?;
+        let n = panels.len().max(1);
+        let root = BitMapBackend::new(tmp, (1200, panel_h * n as u32 + 50)).into_drawing_area();
+        root.fill(&WHITE).map_err(err(tmp))?;
+        let root = root.titled(title, ("sans-serif", 26)).map_err(err(tmp))?;
+        for (area, p) in root.split_evenly((n, 1)).iter().zip(panels) {
+            draw(area, p, tmp)?;
+        }
+        root.present().map_err(err(tmp))?;
+        Ok(())
+    })
 }
 
 /// One run's panel of [`snapshots_side_by_side`].
@@ -342,29 +334,13 @@ fn snapshots_side_by_side_to(
     root.fill(&WHITE).map_err(err(path))?;
     let root = root.titled(title, ("sans-serif", 26)).map_err(err(path))?;
     let (panels, bar) = root.split_horizontally(panel_w * n);
-    let names = ["x (m)", "y (m)", "z (m)"];
     for (area, (run, view)) in panels
         .split_evenly((1, n as usize))
         .iter()
         .zip(runs.iter().zip(&views))
     {
         let b = view.as_ref().map_or(1, |v| v.axes.1);
-        let mut chart = ChartBuilder::on(area)
-            .caption(&run.label, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(70)
-            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
-            .map_err(err(path))?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(names[0])
-            .y_desc(names[b])
-            .label_style(("sans-serif", 14))
-            .axis_desc_style(("sans-serif", 15))
-            .draw()
-            .map_err(err(path))?;
+        let mut chart = scatter::panel(area, &run.label, (0, b), (xr, yr), 14, path)?;
         let Some(view) = view else {
             chart
                 .draw_series(std::iter::once(Text::new(
@@ -401,78 +377,68 @@ pub struct BarPanel {
 
 /// Grouped bar charts stacked vertically, one PNG.
 pub fn grouped_bars(panels: &[BarPanel], title: &str, path: &Path) -> Result<(), String> {
-    crate::plot::atomic_png(path, |tmp| grouped_bars_to(panels, title, tmp))
+    stacked(panels, 420, title, path, draw_bars)
 }
 
-/// Grouped bar charts stacked vertically, one PNG.
-fn grouped_bars_to(panels: &[BarPanel], title: &str, path: &Path) -> Result<(), String> {
-    register_font()?;
-    let n = panels.len().max(1);
-    let root = BitMapBackend::new(path, (1200, 420 * n as u32 + 50)).into_drawing_area();
-    root.fill(&WHITE).map_err(err(path))?;
-    let root = root.titled(title, ("sans-serif", 26)).map_err(err(path))?;
-    for (area, p) in root.split_evenly((n, 1)).iter().zip(panels) {
-        let m = p.categories.len().max(1);
-        let top = finite_range(p.series.iter().flat_map(|(_, v)| v.iter().copied()))
-            .map(|(_, hi)| hi)
-            .filter(|h| *h > 0.0)
-            .unwrap_or(1.0)
-            * 1.1;
-        let mut chart = ChartBuilder::on(area)
-            .caption(&p.title, ("sans-serif", 22))
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(80)
-            .build_cartesian_2d(0.0..m as f64, 0.0..top)
-            .map_err(err(path))?;
-        let cats = p.categories.clone();
-        let label = move |x: &f64| {
-            let k = x.floor();
-            // Category names sit under the middle of their group.
-            if (x - k - 0.5).abs() < 1e-6 && k >= 0.0 {
-                cats.get(k as usize).cloned().unwrap_or_default()
-            } else {
-                String::new()
-            }
-        };
-        chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .x_labels(2 * m + 1)
-            .x_label_formatter(&label)
-            .y_desc(p.y_label.as_str())
-            .label_style(("sans-serif", 14))
-            .axis_desc_style(("sans-serif", 16))
-            .draw()
-            .map_err(err(path))?;
-        let s = p.series.len().max(1) as f64;
-        let w = 0.8 / s;
-        for (k, (name, values)) in p.series.iter().enumerate() {
-            let col = colour(k);
-            chart
-                .draw_series(
-                    values
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, v)| v.is_finite())
-                        .map(|(j, &v)| {
-                            let x0 = j as f64 + 0.1 + k as f64 * w;
-                            Rectangle::new([(x0, 0.0), (x0 + 0.9 * w, v)], col.filled())
-                        }),
-                )
-                .map_err(err(path))?
-                .label(name.as_str())
-                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], col.filled()));
+/// One grouped bar chart: a group of bars per category, one bar per series.
+fn draw_bars(
+    area: &DrawingArea<BitMapBackend<'_>, Shift>,
+    p: &BarPanel,
+    path: &Path,
+) -> Result<(), String> {
+    let m = p.categories.len().max(1);
+    let top = finite_range(p.series.iter().flat_map(|(_, v)| v.iter().copied()))
+        .map(|(_, hi)| hi)
+        .filter(|h| *h > 0.0)
+        .unwrap_or(1.0)
+        * 1.1;
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(0.0..m as f64, 0.0..top)
+        .map_err(err(path))?;
+    let cats = p.categories.clone();
+    let label = move |x: &f64| {
+        let k = x.floor();
+        // Category names sit under the middle of their group.
+        if (x - k - 0.5).abs() < 1e-6 && k >= 0.0 {
+            cats.get(k as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
         }
+    };
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(2 * m + 1)
+        .x_label_formatter(&label)
+        .y_desc(p.y_label.as_str())
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .draw()
+        .map_err(err(path))?;
+    let s = p.series.len().max(1) as f64;
+    let w = 0.8 / s;
+    for (k, (name, values)) in p.series.iter().enumerate() {
+        let col = colour(k);
         chart
-            .configure_series_labels()
-            .label_font(("sans-serif", 15))
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(err(path))?;
+            .draw_series(
+                values
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| v.is_finite())
+                    .map(|(j, &v)| {
+                        let x0 = j as f64 + 0.1 + k as f64 * w;
+                        Rectangle::new([(x0, 0.0), (x0 + 0.9 * w, v)], col.filled())
+                    }),
+            )
+            .map_err(err(path))?
+            .label(name.as_str())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], col.filled()));
     }
-    root.present().map_err(err(path))?;
+    landslide_report::plotting::draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
+        .map_err(|e| format!("{}: cannot draw: {e}", path.display()))?;
     Ok(())
 }

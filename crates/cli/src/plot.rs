@@ -163,13 +163,6 @@ pub(crate) fn padded((lo, hi): (f64, f64)) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-const COLOURS: [RGBColor; 4] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-];
-
 /// One panel of the series plot: several named columns against time.
 fn series_panel(
     area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
@@ -205,7 +198,7 @@ fn series_panel(
         .draw()
         .map_err(err(path))?;
     for (k, (label, v)) in cols.iter().enumerate() {
-        let colour = COLOURS[k % COLOURS.len()];
+        let colour = landslide_report::plotting::categorical(k);
         let pts: Vec<(f64, f64)> = time
             .iter()
             .zip(v)
@@ -220,14 +213,8 @@ fn series_panel(
                 PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
             });
     }
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", 15))
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(err(path))?;
+    landslide_report::plotting::draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
+        .map_err(|e| format!("{}: cannot draw: {e}", path.display()))?;
     Ok(())
 }
 
@@ -327,26 +314,10 @@ fn scatter_view(
     outline: Option<&Outline>,
     path: &Path,
 ) -> Result<(), String> {
-    let names = ["x (m)", "y (m)", "z (m)"];
     let (a, b) = axes;
     let xr = padded(finite_range(p.points.iter().map(|q| q[a])).unwrap_or((0.0, 1.0)));
     let yr = padded(finite_range(p.points.iter().map(|q| q[b])).unwrap_or((0.0, 1.0)));
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
-        .map_err(err(path))?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(names[a])
-        .y_desc(names[b])
-        .label_style(("sans-serif", 15))
-        .axis_desc_style(("sans-serif", 16))
-        .draw()
-        .map_err(err(path))?;
+    let mut chart = scatter::panel(area, caption, axes, (xr, yr), 15, path)?;
     let (w, _) = area.dim_in_pixel();
     let px_per_m = (w as f64 - 100.0).max(1.0) / (xr.1 - xr.0);
     let view = View {

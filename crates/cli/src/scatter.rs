@@ -19,6 +19,38 @@ use std::path::Path;
 pub type Chart<'a, 'b> =
     ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
+/// Names of the axes 0, 1, 2 of the 3-vectors.
+pub const AXIS_NAMES: [&str; 3] = ["x (m)", "y (m)", "z (m)"];
+
+/// The chart of one view panel: `caption` above, axes `axes` of the 3-vectors over the ranges
+/// `xr`, `yr`, tick labels of `label_px` pixels (axis names one larger), no grid.
+pub fn panel<'a, 'b>(
+    area: &'a DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>,
+    caption: &str,
+    axes: (usize, usize),
+    (xr, yr): ((f64, f64), (f64, f64)),
+    label_px: u32,
+    path: &Path,
+) -> Result<Chart<'a, 'b>, String> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
+        .map_err(err(path))?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(AXIS_NAMES[axes.0])
+        .y_desc(AXIS_NAMES[axes.1])
+        .label_style(("sans-serif", label_px))
+        .axis_desc_style(("sans-serif", label_px + 1))
+        .draw()
+        .map_err(err(path))?;
+    Ok(chart)
+}
+
 /// Largest number of particles drawn per view (a regular stride thins larger runs).
 const MAX_DRAWN: usize = 300_000;
 

@@ -138,17 +138,16 @@ impl PeriodicGrid {
         self.max - self.min
     }
 
-    /// The position moved by a multiple of L into `[min, max)` along the axis.
+    /// The position moved by a multiple of L into `[min, max)` along the axis (the same wrap
+    /// as SPH's periodic neighbour search, `landslide_core::neighbour::Periodic`).
     #[inline]
-    pub fn wrap_position<const D: usize>(&self, mut x: SVector<f64, D>) -> SVector<f64, D> {
-        let a = self.axis;
-        let mut v = self.min + (x[a] - self.min).rem_euclid(self.len());
-        if v >= self.max {
-            // rem_euclid of a tiny negative number rounds up to L.
-            v = self.min;
+    pub fn wrap_position<const D: usize>(&self, x: SVector<f64, D>) -> SVector<f64, D> {
+        landslide_core::neighbour::Periodic {
+            axis: self.axis,
+            min: self.min,
+            max: self.max,
         }
-        x[a] = v;
-        x
+        .wrap_position(x)
     }
 
     /// The bounding box of the points widened to the whole period along the axis, so every

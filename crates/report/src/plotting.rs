@@ -7,8 +7,40 @@
 //! would win silently and need fontconfig. `ab_glyph` has no font until one is registered, so
 //! every drawing function calls [`register_font`] first.
 
-use plotters::style::FontStyle;
+use plotters::chart::{ChartContext, SeriesLabelPosition};
+use plotters::coord::CoordTranslate;
+use plotters::prelude::DrawingBackend;
+use plotters::style::{Color, FontStyle, RGBColor, BLACK, WHITE};
 use std::sync::OnceLock;
+
+/// Categorical colours for curves that are told apart by name (Tableau 10, reordered so the
+/// first two are the blue and red the comparison plots give SPH and MPM).
+pub const CATEGORICAL: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// The `k`-th categorical colour, cycling after ten.
+pub fn categorical(k: usize) -> RGBColor {
+    CATEGORICAL[k % CATEGORICAL.len()]
+}
+
+/// The hue of a method ("sph" blue, "mpm" red, anything else green), as [`CATEGORICAL`] orders them.
+pub fn method_colour(method: &str) -> RGBColor {
+    match method {
+        "sph" => CATEGORICAL[0],
+        "mpm" => CATEGORICAL[1],
+        _ => CATEGORICAL[2],
+    }
+}
 
 /// DejaVu Sans (Book), the TTF file itself.
 pub static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
@@ -32,6 +64,22 @@ pub fn register_font() -> Result<(), FontError> {
     *RESULT.get_or_init(|| {
         plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).map_err(|_| FontError)
     })
+}
+
+/// Draw the chart's legend the one way every figure of the project does: 15 px labels in a
+/// framed, 80 % opaque white box at `position`.
+pub fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .label_font(("sans-serif", 15))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(position)
+        .draw()
+        .map_err(|e| e.to_string())
 }
 
 #[cfg(test)]

@@ -66,29 +66,14 @@ fn a_3d_dam_break_resumes_bit_for_bit() {
 }
 
 /// A saturated Mohr–Coulomb sand wedge collapsing under a free surface (soil and water, pore
-/// pressure, wave probes: gauges, a free-surface profile between output times).
-const SUBMERGED_WEDGE: &str = r#"{
-  "name": "wedge", "dimension": 2, "gravity": [0.0, -9.81], "dp": DP,
-  "domain": {"min": [-0.05, -0.05], "max": [0.65, 0.4]},
-  "materials": {
-    "water": {"density": 1000.0, "rheology": {"law": "newtonian", "viscosity": 0.001}},
-    "sand": {"density": 2000.0, "pore_water": {"porosity": 0.4, "hydraulic_conductivity": 1e-4},
-             "rheology": {"law": "mohr_coulomb", "young_modulus": 2e6, "poisson_ratio": 0.3,
-                          "cohesion": 0.0, "friction_angle": 30.0}}
-  },
-  "bodies": [{"shape": {"triangle": {"vertices": [[0.0, 0.0], [0.2, 0.0], [0.0, 0.2]]}}, "material": "sand", "phase": "soil"}],
-  "water": {"material": "water", "level": 0.25, "region": {"min": [0.0, 0.0], "max": [0.6, 0.35]}},
-  "boundaries": [{"geometry": {"container": {"min": [0.0, 0.0], "max": [0.6, 0.35], "open_top": true}}}],
-  "end_time": END, "output": {"interval": 0.02},
-  "probes": {"materials": ["sand"], "gauges": [{"name": "g", "position": [0.3]}],
-             "free_surface": {"times": [0.03], "bin": 0.02}}
-}"#;
+/// pressure, wave probes: gauges, a free-surface profile between output times); the same
+/// scene file as MPM's resume test reads, at dp 0.02 m to 0.06 s.
+const SUBMERGED_WEDGE: &str = include_str!("../../core/tests/scenes/submerged-wedge.json");
 
 #[test]
 fn a_submerged_soil_and_water_scene_resumes_bit_for_bit() {
     const STOPS: [u64; 3] = [1, 45, 150];
-    let json = SUBMERGED_WEDGE.replace("DP", "0.02").replace("END", "0.06");
-    check::<2>(&json, &STOPS, "wedge");
+    check::<2>(SUBMERGED_WEDGE, &STOPS, "wedge");
 }
 
 #[test]
