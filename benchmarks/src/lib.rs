@@ -9,7 +9,9 @@
 //! * [`costs`]: every shipped case to its stop through both methods: what `landslide cases`
 //!   prints.
 //! * [`suite`]: every case × method × resolution (halving dp) through the `landslide` binary.
-//! * [`records`], [`report`], [`plot`]: reading run folders, relative
+//! * [`budget`]: a run's projected wall time from `case_costs.json`, for the suite's `--budget`.
+//! * [`records`], [`wave_records`], [`report`], [`plot`]: reading run folders (the wave's
+//!   troughs and crests of water cases too), relative
 //!   errors, cheapest resolution within 10 %, observed convergence orders, `papers.md`, and
 //!   the error-against-wall-time PNGs.
 //! * [`summary_page`]: `SUMMARY.md`, the suite on one page (errors at the paper's and the
@@ -19,6 +21,7 @@
 //!
 //! Reference files are read by `landslide_report::reference`, shared with `landslide compare`.
 
+pub mod budget;
 pub mod cases;
 pub mod costs;
 pub mod l25;
@@ -29,3 +32,5 @@ pub mod suite;
 pub mod summary_page;
 pub mod verify;
 pub mod water_cases;
+pub mod wave_records;
+pub mod wave_report;

@@ -60,6 +60,11 @@ enum Cmd {
         /// Ask every run not to write VTK snapshots.
         #[arg(long)]
         no_vtk: bool,
+        /// Leave out (and list as not run) every run whose wall time projected from
+        /// `results/case_costs.json` exceeds this many seconds; a run folder that already holds
+        /// a summary is still used with `--resume`.
+        #[arg(long)]
+        budget: Option<f64>,
         #[arg(long)]
         landslide: Option<PathBuf>,
         #[arg(long, default_value = default_benchmarks())]
@@ -171,6 +176,7 @@ fn main() -> Result<()> {
             resume,
             dry_run,
             no_vtk,
+            budget,
             landslide,
             benchmarks_dir,
         } => {
@@ -200,6 +206,10 @@ fn main() -> Result<()> {
                 return Ok(());
             }
             let bin = suite::find_landslide(landslide.as_deref()).map_err(anyhow::Error::msg)?;
+            let costs = budget
+                .map(|_| read_costs(&benchmarks_dir))
+                .transpose()
+                .map_err(anyhow::Error::msg)?;
             let mut records: Vec<RunRecord> = Vec::new();
             for (k, job) in jobs.iter().enumerate() {
                 eprintln!(
@@ -210,6 +220,23 @@ fn main() -> Result<()> {
                     job.method,
                     job.dp
                 );
+                let done = resume && job.out_dir.join("summary.json").is_file();
+                let over = match (&costs, budget) {
+                    (Some(costs), Some(limit)) if !done => over_budget(costs, job, limit),
+                    _ => None,
+                };
+                if let Some(reason) = over {
+                    eprintln!("    not run: {reason}");
+                    records.push(RunRecord {
+                        case: job.case.clone(),
+                        method: job.method.clone(),
+                        dp: job.dp,
+                        run_dir: job.out_dir.display().to_string(),
+                        status: RunStatus::Skipped { reason },
+                        summary: None,
+                    });
+                    continue;
+                }
                 let r = suite::run_job(&bin, job, resume).map_err(anyhow::Error::msg)?;
                 if let RunStatus::Error { message } | RunStatus::Stopped { reason: message } =
                     &r.status
@@ -218,7 +245,9 @@ fn main() -> Result<()> {
                 }
                 records.push(r);
             }
-            write_papers(&records, &methods, quick, &benchmarks_dir, &out)
+            write_papers(&records, &methods, quick, &benchmarks_dir, &out)?;
+            compare_wave_runs(&bin, &records, &out);
+            Ok(())
         }
         Cmd::Costs {
             cases,
@@ -323,6 +352,71 @@ fn main() -> Result<()> {
     }
 }
 
+/// Every water case's runs (both methods, all resolutions) through `landslide compare` into
+/// `<out>/compare/<case>/suite/`: `compare_free_surface.png` is the free-surface profiles at
+/// the scene's profile times, SPH and MPM and the resolutions on one panel per time. A failed
+/// comparison is reported and does not stop the suite (its tables are written already).
+fn compare_wave_runs(bin: &Path, records: &[RunRecord], out: &Path) {
+    let mut cases: Vec<&str> = Vec::new();
+    for r in records {
+        let has_wave = r.summary.as_ref().is_some_and(|s| s.wave.is_some());
+        if has_wave && !cases.contains(&r.case.as_str()) {
+            cases.push(&r.case);
+        }
+    }
+    for case in cases {
+        let dirs: Vec<&str> = records
+            .iter()
+            .filter(|r| r.case == case && r.summary.is_some())
+            .map(|r| r.run_dir.as_str())
+            .collect();
+        let dest = out.join("compare").join(case).join("suite");
+        let status = std::process::Command::new(bin)
+            .arg("compare")
+            .args(&dirs)
+            .arg("--out")
+            .arg(&dest)
+            .stdout(std::process::Stdio::null())
+            .status();
+        match status {
+            Ok(s) if s.success() => println!("wrote {}", dest.join("compare.md").display()),
+            Ok(s) => eprintln!("warning: landslide compare of {case} exited with {s}"),
+            Err(e) => eprintln!("warning: cannot start {}: {e}", bin.display()),
+        }
+    }
+}
+
+/// `results/case_costs.json`, parsed.
+fn read_costs(benchmarks_dir: &Path) -> Result<serde_json::Value, String> {
+    let path = benchmarks_dir.join("results").join("case_costs.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Why `job` is left out under a budget of `limit` seconds (None: it fits, or its cost is
+/// unknown and it runs).
+fn over_budget(costs: &serde_json::Value, job: &suite::Job, limit: f64) -> Option<String> {
+    let case_dp = suite::scene_dp(&job.scene).ok()?;
+    let dim = std::fs::read_to_string(&job.scene)
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v.get("dimension").and_then(serde_json::Value::as_u64))? as u32;
+    let projected = landslide_benchmarks::budget::projected_wall_s(
+        costs,
+        &job.case,
+        &job.method,
+        job.dp,
+        case_dp,
+        dim,
+    )?;
+    (projected > limit).then(|| {
+        format!(
+            "projected {projected:.0} s of wall time (case_costs.json scaled to dp {} and the end time) > --budget {limit:.0} s",
+            job.dp
+        )
+    })
+}
+
 fn read_references(benchmarks_dir: &Path, records: &[RunRecord]) -> BTreeMap<String, Reference> {
     let mut refs = BTreeMap::new();
     for r in records {
@@ -341,12 +435,9 @@ fn read_references(benchmarks_dir: &Path, records: &[RunRecord]) -> BTreeMap<Str
     refs
 }
 
-/// Shipped paper cases the suite does not run yet, and where their results are.
-const NOT_IN_SUITE: &[(&str, &str)] = &[
-    ("rzadkiewicz-2d", "paper 000, HBP sand: SPH in `crates/sph/WATER_RESULTS.md`, MPM in `crates/mpm/WATER_RESULTS.md` (MPM stops at 0.740 s with the default shared water field)"),
-    ("rzadkiewicz-coulomb-2d", "paper 000, Coulomb sand: SPH and MPM in the same two files"),
-    ("submerged-column-2d", "paper 002's underwater column: SPH runout 0.397 m, MPM 0.187-0.189 m against 0.192 m measured (the same two files)"),
-];
+/// Shipped paper cases the suite does not run yet, and where their results are (none: all
+/// shipped paper cases are in `suite::paper_cases`).
+const NOT_IN_SUITE: &[(&str, &str)] = &[];
 
 /// The paper's particle size of each case: its scene's dp (the scenes are written at the
 /// papers' resolution).
@@ -389,7 +480,7 @@ fn write_papers(
          the explanation of each difference from the published values.\n",
         args.join(" "),
         methods.join(","),
-        if quick { "2D cases at dp and dp/2" } else { "2D cases at dp, dp/2, dp/4; 3D cases at 4dp, 2dp, dp" }
+        if quick { "2D cases at dp and dp/2" } else { "2D dry cases at dp, dp/2, dp/4; 3D cases at 4dp, 2dp, dp; paper 000's tank at 2dp, dp, dp/2; the underwater column at 4dp, 2dp, dp" }
     );
     let md = report::markdown(records, &refs, &header);
     let md_path = out.join("papers.md");

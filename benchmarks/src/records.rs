@@ -41,6 +41,8 @@ pub struct Summary {
     pub allocated_columns: Vec<String>,
     /// Heap bytes of the particle store.
     pub store_heap_bytes: Option<f64>,
+    /// The wave the run raised (scenes with a free-surface probe).
+    pub wave: Option<crate::wave_records::Wave>,
 }
 
 fn strings(v: Option<&Value>) -> Vec<String> {
@@ -102,6 +104,7 @@ impl Summary {
             skipped: strings(v.get("method_report").and_then(|m| m.get("skipped"))),
             allocated_columns: strings(v.get("allocated_columns")),
             store_heap_bytes: num(v, "store_heap_bytes"),
+            wave: crate::wave_records::Wave::from_summary(v),
         }
     }
 
@@ -118,6 +121,9 @@ impl Summary {
                 .parent()
                 .and_then(|d| robust_runout_from_series(&d.join("series.csv")));
         }
+        if let Some(dir) = path.parent() {
+            s.wave = crate::wave_records::read(&v, dir);
+        }
         Ok(s)
     }
 
@@ -130,6 +136,8 @@ impl Summary {
             "peak_speed_time_s" => self.peak_speed_time_s,
             "sliding_time_s" => self.sliding_time_s,
             "front_position_m" => self.front_position_m,
+            "wave_trough_m" => Some(self.wave.as_ref()?.max_trough?.0.eta_m),
+            "wave_crest_m" => Some(self.wave.as_ref()?.max_crest?.0.eta_m),
             _ => None,
         }
     }
@@ -155,6 +163,8 @@ pub enum RunStatus {
     Stopped { reason: String },
     /// No usable summary (bad scene, crash, binary missing).
     Error { message: String },
+    /// Not started: its projected cost is over the suite's `--budget` (the reason says both).
+    Skipped { reason: String },
 }
 
 /// One run of the suite.

@@ -93,6 +93,23 @@ fn fmt_opt(v: Option<f64>, digits: usize) -> String {
     }
 }
 
+/// At least one decimal and four significant digits (413.7 m, 21.86 m/s, 0.1917 m): the
+/// paper cases span kilometres and centimetres.
+pub(crate) fn fmt_sig(v: Option<f64>) -> String {
+    match v {
+        Some(x) if x.is_finite() => {
+            let magnitude = if x == 0.0 {
+                0
+            } else {
+                x.abs().log10().floor() as i32
+            };
+            let digits = (3 - magnitude).max(1) as usize;
+            format!("{x:.digits$}")
+        }
+        _ => "–".to_string(),
+    }
+}
+
 fn fmt_pct(v: Option<f64>) -> String {
     match v {
         Some(x) if x.is_finite() => format!("{:+.1} %", 100.0 * x),
@@ -159,6 +176,7 @@ pub fn markdown(
                     RunStatus::Completed => s.stop_reason.clone().unwrap_or_else(|| "done".into()),
                     RunStatus::Stopped { reason } => format!("STOPPED: {reason}"),
                     RunStatus::Error { message } => format!("ERROR: {message}"),
+                    RunStatus::Skipped { reason } => format!("NOT RUN: {reason}"),
                 };
                 let runout_err = r
                     .value("runout_m")
@@ -179,19 +197,19 @@ pub fn markdown(
                 let _ = writeln!(
                     md,
                     "| {method} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} | {} |",
-                    fmt_opt(Some(r.dp), 3),
+                    r.dp,
                     fmt_opt(s.particles, 0),
                     fmt_opt(s.moving_particles, 0),
                     fmt_opt(s.steps, 0),
                     fmt_opt(s.wall_time_s, 1),
                     fmt_opt(s.particle_steps_per_s.map(|x| x / 1e6), 2),
                     stop.replace('|', "/"),
-                    fmt_opt(s.runout_m, 1),
+                    fmt_sig(s.runout_m),
                     fmt_pct(runout_err),
                     fmt_pct(runout_sim),
-                    fmt_opt(s.runout_p995_m, 1),
+                    fmt_sig(s.runout_p995_m),
                     fmt_pct(robust_err),
-                    fmt_opt(s.peak_speed_m_s, 2),
+                    fmt_sig(s.peak_speed_m_s),
                     fmt_pct(speed_err),
                     fmt_opt(s.peak_speed_time_s, 1),
                     fmt_opt(s.sliding_time_s, 1),
@@ -200,7 +218,7 @@ pub fn markdown(
                     fmt_opt(s.particles_lost, 0),
                     s.tracked_dx_m
                         .iter()
-                        .map(|(k, v)| format!("{k} {v:.1}"))
+                        .map(|(k, v)| format!("{k} {}", fmt_sig(Some(*v))))
                         .collect::<Vec<_>>()
                         .join(", "),
                 );
@@ -266,6 +284,7 @@ pub fn markdown(
             );
         }
         md.push('\n');
+        md.push_str(&crate::wave_report::section(records, case, &methods));
         for method in &methods {
             if let Some(line) = skipped_line(&runs_of(records, case, method)) {
                 let _ = writeln!(md, "- **{method}** {line}");

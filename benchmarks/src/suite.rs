@@ -6,7 +6,9 @@
 //! 2D cases 1, 2, 4 (dp, dp/2, dp/4); the 3D cases 0.25, 0.5, 1 (4dp, 2dp, dp), since on 2
 //! cores the paper's dp is the finest 3D resolution that fits a session: SPH `aso-bridge-3d`
 //! at dp 7 (1.7k moving particles, 120 s simulated) takes ≈ 17 min and every halving costs
-//! 16× (8× particles, 2× steps). Quick mode runs the 2D cases only at dp and dp/2 with the full simulated time (they
+//! 16× (8× particles, 2× steps). The water cases run at their scene's dp and coarser (paper
+//! 000's tank also at dp/2); `papers --budget S` leaves out runs projected above S seconds
+//! (see [`crate::budget`]) and lists them as not run. Quick mode runs the 2D cases only at dp and dp/2 with the full simulated time (they
 //! stop at rest), which is a few minutes on 2 cores.
 
 use crate::records::{RunRecord, RunStatus, Summary};
@@ -35,6 +37,13 @@ pub fn paper_cases() -> Vec<CaseSpec> {
         c("mediterranean-2d", &[1.0, 2.0, 4.0], true),
         c("aso-bridge-3d", &[0.25, 0.5, 1.0], false),
         c("aso-lab-3d", &[0.25, 0.5, 1.0], false),
+        // Paper 000's tank at dp 0.02, 0.01, 0.005 m (the three resolutions; the
+        // scene's 0.01 is paper 000's particle size), its two sand models.
+        c("rzadkiewicz-2d", &[0.5, 1.0, 2.0], false),
+        c("rzadkiewicz-coulomb-2d", &[0.5, 1.0, 2.0], false),
+        // Paper 002's underwater column at 4, 2 and 1 × its dp of 2.5 mm (30 particles across
+        // the 7.5 cm column): 5 s at 2.5 mm is hours of wall time on 2 cores.
+        c("submerged-column-2d", &[0.25, 0.5, 1.0], false),
     ]
 }
 
@@ -237,7 +246,20 @@ mod tests {
         let methods = vec!["sph".to_string(), "mpm".to_string()];
         let out = PathBuf::from("/tmp/out");
         let full = plan(&paper_cases(), &methods, false, &cases_dir(), &out, None).unwrap();
-        assert_eq!(full.len(), 5 * 2 * 3);
+        // Five dry cases and three water cases, two methods, three resolutions each.
+        assert_eq!(full.len(), 8 * 2 * 3);
+        let tank: Vec<f64> = full
+            .iter()
+            .filter(|j| j.case == "rzadkiewicz-2d" && j.method == "mpm")
+            .map(|j| j.dp)
+            .collect();
+        assert_eq!(tank, vec![0.02, 0.01, 0.005]);
+        let column: Vec<String> = full
+            .iter()
+            .filter(|j| j.case == "submerged-column-2d" && j.method == "sph")
+            .map(|j| dp_label(j.dp))
+            .collect();
+        assert_eq!(column, vec!["dp-0.01", "dp-0.005", "dp-0.0025"]);
         let bridge: Vec<f64> = full
             .iter()
             .filter(|j| j.case == "aso-bridge-2d" && j.method == "sph")

@@ -45,12 +45,13 @@ fn cell(r: &RunRecord, reference: &Reference) -> Cell {
                 .unwrap_or_else(|| "done".into()),
             RunStatus::Stopped { .. } => "stopped early".into(),
             RunStatus::Error { .. } => "error".into(),
+            RunStatus::Skipped { .. } => "not run".into(),
         },
     }
 }
 
-/// A method's finest run: dp, runout, robust runout, peak speed.
-type Finest = (f64, Option<f64>, Option<f64>, Option<f64>);
+/// A method's finest run: dp, runout, robust runout, peak speed, deepest trough.
+type Finest = (f64, Option<f64>, Option<f64>, Option<f64>, Option<f64>);
 
 fn pct(e: Option<f64>, tol: f64) -> String {
     match e {
@@ -68,7 +69,7 @@ fn num(x: Option<f64>, decimals: usize) -> String {
 }
 
 /// `(a − b) / mean(a, b)`.
-fn relative_difference(a: f64, b: f64) -> Option<f64> {
+pub(crate) fn relative_difference(a: f64, b: f64) -> Option<f64> {
     let mean = 0.5 * (a + b);
     (mean.abs() > 0.0 && a.is_finite() && b.is_finite()).then(|| (a - b) / mean)
 }
@@ -147,6 +148,7 @@ pub fn markdown(
                     finest.value("runout_m"),
                     finest.value("runout_p995_m"),
                     finest.value("peak_speed_m_s"),
+                    finest.value("wave_trough_m"),
                 ),
             );
         }
@@ -164,12 +166,13 @@ pub fn markdown(
             };
             let _ = writeln!(
                 agreement,
-                "| {case} | {} / {} | {} | {} | {} |",
+                "| {case} | {} / {} | {} | {} | {} | {} |",
                 s.0,
                 m.0,
                 diff(s.1, m.1),
                 diff(s.2, m.2),
-                diff(s.3, m.3)
+                diff(s.3, m.3),
+                diff(s.4, m.4)
             );
         }
     }
@@ -177,7 +180,7 @@ pub fn markdown(
         md.push_str(
             "\n## SPH against MPM at the finest resolution\n\n\
              (SPH − MPM) / mean of the two; ✓ within 10 %.\n\n\
-             | case | dp SPH / MPM (m) | runout | robust runout | peak speed |\n|---|---|---|---|---|\n",
+             | case | dp SPH / MPM (m) | runout | robust runout | peak speed | deepest wave trough |\n|---|---|---|---|---|---|\n",
         );
         md.push_str(&agreement);
     }
