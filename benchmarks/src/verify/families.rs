@@ -426,11 +426,22 @@ fn bingham_channel(frac: f64, dp: f64) -> Case {
     let (rho, mu, g, hh) = (1000.0, 20.0, 2.0, 0.1);
     let ty = frac * rho * g * hh;
     let y0 = frac * hh;
-    let u_plug = rho * g / (2.0 * mu) * (hh - y0).powi(2);
+    let ideal = rho * g / (2.0 * mu) * (hh - y0).powi(2);
+    // The reference is the law as run (Papanastasiou m = 10 s) at the measured time, not the
+    // ideal plug speed: the regularised law's own plug moves faster than the ideal one (+40 %
+    // at y0/H 0.8 at steady state), which no method can remove. Both are in the source text.
+    let m = 10.0;
+    let law = landslide_rheology::channel_flow::centre_speed(
+        rho,
+        g,
+        hh,
+        1.0,
+        landslide_rheology::channel_flow::papanastasiou_viscosity(mu, ty, m),
+    );
     let scene: Value = json!({
         "name": "verify-bingham-channel", "dimension": 2, "gravity": [g, 0.0], "dp": dp,
         "domain": {"min": [-0.3, -0.1], "max": [1.3, 0.3]},
-        "materials": {"mud": {"density": rho, "rheology": {"law": "bingham", "viscosity": mu, "yield_stress": ty, "regularisation": 10.0}}},
+        "materials": {"mud": {"density": rho, "rheology": {"law": "bingham", "viscosity": mu, "yield_stress": ty, "regularisation": m}}},
         "bodies": [{"shape": {"box": {"min": [0.0, 0.0], "max": [0.3, 2.0 * hh]}}, "material": "mud", "phase": "soil"}],
         "boundaries": [
             {"name": "bottom", "geometry": {"polyline": {"points": [[-0.3, 0.0], [1.3, 0.0]]}}},
@@ -449,15 +460,17 @@ fn bingham_channel(frac: f64, dp: f64) -> Case {
     Case {
         family: "bingham-channel",
         params: format!(
-            "plug y0/H {frac}, τy {ty} Pa, dp {dp} m ({} across)",
+            "plug y0/H {frac}, τy {ty} Pa, dp {dp} m ({} across; ideal plug speed {ideal:.4} m/s)",
             (2.0 * hh / dp).round()
         ),
         x: frac,
         scene,
         metrics: vec![metric(
             "centre-line (plug) speed at 1 s (m/s)",
-            u_plug,
-            "Bird, Armstrong & Hassager 1987: u_plug = ρg (H − y0)²/(2μ); ±3 % (issue 13)",
+            law,
+            "the same regularised law (Papanastasiou m = 10 s) from rest to 1 s, converged 1D \
+             solve (landslide_rheology::channel_flow); the ideal plug speed ρg (H − y0)²/(2μ) \
+             (Bird, Armstrong & Hassager 1987) is in the parameters; ±3 % (issue 13)",
             Tolerance::Relative(0.03),
             move |o| {
                 no_blow_up(o)?;

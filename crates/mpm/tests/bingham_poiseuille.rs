@@ -127,54 +127,11 @@ fn plug_and_profile_match_the_steady_solution() {
 }
 
 /// Centre-line speed at time `t_end` of the transient plane Poiseuille flow of the
-/// Papanastasiou–Bingham law as run, `ρ ∂u/∂t = ρ g + ∂τ/∂y`, `τ = μ γ̇ + τy (1 − e^(−m|γ̇|)) sign γ̇`,
-/// u = 0 at the wall and ∂u/∂y = 0 on the centre line, from rest: finite volumes on 200
-/// cells over the half-width, backward Euler with the viscosity lagged (three Picard
-/// iterations per step), dt = 2·10⁻⁴ s (halving both changes u by < 10⁻⁴ relative;
-/// measured). Tends to the ideal plug speed ρ g (h − y0)²/(2μ) as m → ∞ and t → ∞.
+/// Papanastasiou–Bingham law as run, from rest (`landslide_rheology::channel_flow`, a
+/// converged 1D solve). Tends to the ideal plug speed ρ g (h − y0)²/(2μ) as m → ∞ and t → ∞.
 fn law_centre_speed(rho: f64, mu: f64, ty: f64, m: f64, g: f64, h: f64, t_end: f64) -> f64 {
-    let (n, dt) = (200, 2e-4);
-    let dy = h / n as f64;
-    let mut u = vec![0.0; n + 1];
-    for _ in 0..(t_end / dt).round() as usize {
-        let mut next = u.clone();
-        for _ in 0..3 {
-            let eta: Vec<f64> = (0..n)
-                .map(|k| {
-                    let a = ((next[k + 1] - next[k]) / dy).abs();
-                    if a > 1e-14 {
-                        mu + ty * (1.0 - (-m * a).exp()) / a
-                    } else {
-                        mu + ty * m
-                    }
-                })
-                .collect();
-            // Tridiagonal system for u_1..u_n (u_0 = 0 at the wall; u_n on the centre line
-            // has a half cell).
-            let (mut a, mut b, mut c, mut d) =
-                (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-            for i in 1..=n {
-                let w = if i == n { 0.5 * dy } else { dy };
-                let (el, er) = (eta[i - 1] / dy, if i < n { eta[i] / dy } else { 0.0 });
-                let r = i - 1;
-                a[r] = if r == 0 { 0.0 } else { -el };
-                b[r] = rho * w / dt + el + er;
-                c[r] = -er;
-                d[r] = rho * w / dt * u[i] + rho * g * w;
-            }
-            for r in 1..n {
-                let f = a[r] / b[r - 1];
-                b[r] -= f * c[r - 1];
-                d[r] -= f * d[r - 1];
-            }
-            next[n] = d[n - 1] / b[n - 1];
-            for r in (0..n - 1).rev() {
-                next[r + 1] = (d[r] - c[r] * next[r + 2]) / b[r];
-            }
-        }
-        u = next;
-    }
-    u[n]
+    use landslide_rheology::channel_flow::{centre_speed, papanastasiou_viscosity};
+    centre_speed(rho, g, h, t_end, papanastasiou_viscosity(mu, ty, m))
 }
 
 /// The verify family's channel (benchmarks `bingham_channel`: half-width H = 0.1 m, g = 2 m/s²
@@ -243,13 +200,23 @@ fn plug_speed_within_3_percent(frac: f64, dps: &[f64]) -> Vec<f64> {
     errors
 }
 
-#[test]
-fn periodic_channel_wide_plug_matches_the_law_at_two_resolutions() {
-    for frac in [0.2, 0.5] {
-        for e in plug_speed_within_3_percent(frac, &[0.0125, 0.00625]) {
-            assert!(e.abs() < 0.03, "y0/H {frac}: {:+.2} %", e * 100.0);
-        }
+/// Both resolutions within 3 % at a plug fraction where the yielded layer spans cells.
+fn wide_plug_matches_the_law(frac: f64) {
+    for e in plug_speed_within_3_percent(frac, &[0.0125, 0.00625]) {
+        assert!(e.abs() < 0.03, "y0/H {frac}: {:+.2} %", e * 100.0);
     }
+}
+
+// One test per plug fraction, so each stays within a test's time budget and they run in
+// parallel.
+#[test]
+fn periodic_channel_wide_plug_0_2_matches_the_law_at_two_resolutions() {
+    wide_plug_matches_the_law(0.2);
+}
+
+#[test]
+fn periodic_channel_plug_0_5_matches_the_law_at_two_resolutions() {
+    wide_plug_matches_the_law(0.5);
 }
 
 /// At y0/H = 0.8 the yielded layer (H − y0 = 0.02 m) is thinner than a cell at dp 0.0125

@@ -122,8 +122,15 @@
 //!
 //! Scenes can now say `"rheology": {"law": "pressure_viscous", ...}`; dispatch, names,
 //! validation and serde come from the macro.
+//!
+//! # A reference for verification
+//!
+//! [`channel_flow`] solves the transient plane channel flow of any η(|γ̇|) in 1D (converged
+//! finite volumes), so a method's channel is held to the law it integrates, regularisation
+//! included, not to the ideal law the regularisation approximates.
 
 pub mod bingham;
+pub mod channel_flow;
 mod check;
 pub use check::compact_number;
 pub mod coulomb_yield;
