@@ -178,7 +178,7 @@ mod tests {
         assert_eq!(t.len(), 7, "{t:?}"); // 2, 5, 10, 20, 50, 100, 200
         assert!(log_ticks(0.0, 1.0).is_empty());
     }
-    use crate::records::{RunStatus, Summary};
+    use crate::records::Summary;
     use landslide_report::reference::RefMetric;
 
     #[test]
