@@ -16,8 +16,9 @@ MACHINE_KEYS = {
 
 
 # Fields added to summary.json after some baselines were recorded: compared when both runs
-# have them, not a difference when only the new run does (runout_p995_m: 2026-12-18).
-ADDED_KEYS = {"runout_p995_m"}
+# have them, not a difference when only the new run does (runout_p995_m: 2026-12-18;
+# method_report.facts.active_wall_particles, SPH's wall particles within reach: 2026-12-18).
+ADDED_KEYS = {"runout_p995_m", "active_wall_particles"}
 
 
 def strip_machine_fields(v):

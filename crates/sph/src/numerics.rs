@@ -136,6 +136,14 @@ pub struct SphNumerics {
     pub damping: f64,
     /// One periodic direction (default none; see [`PeriodicSpec`]).
     pub periodic: Option<PeriodicSpec>,
+    /// Step only the wall particles within reach of the moving material (default true): at
+    /// each neighbour-list build a wall particle is active when its cell or a cell within the
+    /// list radius 2h(1 + skin) of it holds a moving particle; the lists are built for the
+    /// moving and the active wall particles only, so the others cost nothing until the
+    /// material comes near them. Exact: an inactive wall particle has no moving particle in
+    /// its list, so its list (wall–wall pairs are never kept) would have been empty anyway and
+    /// every result is bit for bit the same with `false` (`solver/active.rs`).
+    pub active_walls: bool,
 }
 
 impl Default for SphNumerics {
@@ -164,6 +172,7 @@ impl Default for SphNumerics {
             neighbour_skin: 0.1,
             periodic: None,
             damping: 0.0,
+            active_walls: true,
         }
     }
 }

@@ -31,6 +31,13 @@ impl<const D: usize> Sph<D> {
         w.f64s("eta", &self.cols.eta);
         w.f64s("prev_v", &flatten(&self.cols.prev_v));
         w.f64s("prev_rho", &self.cols.prev_rho);
+        // Last: a checkpoint written before the active walls has no such field.
+        let a = &self.lists.active;
+        w.u64("active_last", a.last as u64);
+        w.u64("active_min", a.min as u64);
+        w.u64("active_max", a.max as u64);
+        w.u64("active_step_sum", a.step_sum);
+        w.u64("active_steps", a.steps);
     }
 
     pub(super) fn read_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
@@ -52,6 +59,14 @@ impl<const D: usize> Sph<D> {
         self.cols.eta = r.f64s("eta")?;
         self.cols.prev_v = vectors(r.f64s("prev_v")?, "prev_v")?;
         self.cols.prev_rho = r.f64s("prev_rho")?;
+        if !r.finished() {
+            let a = &mut self.lists.active;
+            a.last = r.u64("active_last")? as usize;
+            a.min = r.u64("active_min")? as usize;
+            a.max = r.u64("active_max")? as usize;
+            a.step_sum = r.u64("active_step_sum")?;
+            a.steps = r.u64("active_steps")?;
+        }
         for (name, len) in [
             ("list", self.lists.list.len()),
             ("full", self.cols.full.len()),

@@ -3,6 +3,7 @@
 //! Each part of the solver lives in its own file of `solver/`, and each stage of the plan is
 //! a method there (the table is in the crate docs, "Layout").
 
+mod active;
 mod boundaries;
 mod checkpoint;
 mod columns;
@@ -181,6 +182,12 @@ impl<const D: usize> Sph<D> {
         self.walls.particles
     }
 
+    /// Wall particles whose neighbour lists the last build made (those within reach of the
+    /// moving material, `numerics.sph.active_walls`; all of them when it is off).
+    pub fn active_wall_particles(&self) -> usize {
+        self.lists.active.last
+    }
+
     /// Heap bytes held by the store, the solver's own columns, scratch buffers and the
     /// neighbour list (capacities, so what is really allocated).
     pub fn heap_bytes(&self) -> usize {
@@ -313,6 +320,7 @@ impl<const D: usize> Solver<D> for Sph<D> {
                 .sum::<f64>();
         }
         self.steps += 1;
+        self.lists.active.stepped();
         Ok(())
     }
 

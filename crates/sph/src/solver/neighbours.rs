@@ -3,6 +3,7 @@
 //! list, with the particles sorted by cell every `reorder_interval`-th build (store and the
 //! solver's columns permuted together).
 
+use super::active::{masked_lists, reached, ActiveCount};
 use super::Sph;
 use crate::pass::delta;
 use landslide_core::neighbour::{CellList, NeighbourList};
@@ -21,6 +22,9 @@ pub(super) struct Neighbours<const D: usize> {
     pub near_wall: Vec<bool>,
     /// Number of builds.
     pub builds: usize,
+    /// Wall particles whose lists were built (`active.rs`; all of them with
+    /// `numerics.sph.active_walls: false`).
+    pub active: ActiveCount,
 }
 
 impl<const D: usize> Sph<D> {
@@ -56,14 +60,28 @@ impl<const D: usize> Sph<D> {
             cl.mark_permuted();
         }
         let lists = &mut self.lists;
-        lists.list = match &self.periodic {
-            None => cl.neighbour_list(radius),
-            Some(p) => cl.neighbour_list_periodic(radius, p),
-        };
+        let phase = &self.store.phase;
+        let position = &self.store.position;
+        if self.num.active_walls {
+            // Lists for the moving particles and the wall particles within reach only, each
+            // as the full build below gives it (`active.rs`).
+            let mask = reached(position, phase, radius, self.periodic);
+            lists.list = masked_lists(&cl, position, phase, &mask, radius, self.periodic);
+            let walls = (0..phase.len())
+                .filter(|&i| mask[i] && phase[i] == Phase::Boundary)
+                .count();
+            lists.active.built(walls, lists.builds == 0);
+        } else {
+            lists.list = match &self.periodic {
+                None => cl.neighbour_list(radius),
+                Some(p) => cl.neighbour_list_periodic(radius, p),
+            };
+            let walls = phase.iter().filter(|&&p| p == Phase::Boundary).count();
+            lists.active.built(walls, lists.builds == 0);
+        }
         // Moving particles with a wall particle in their list: only they can reach a wall face
         // before the next build (the others are more than 2h(1 + skin) − dp/2 from every face
         // and move less than half the skin meanwhile), so only they need the kinematic contact.
-        let phase = &self.store.phase;
         {
             let nl = &lists.list;
             lists.near_wall.clear();
@@ -79,10 +97,12 @@ impl<const D: usize> Sph<D> {
         }
         // Wall particles only ever sum over moving neighbours (Adami extrapolation, ghost
         // velocities, continuity of dynamic walls): wall–wall pairs are dropped once per build
-        // instead of skipped at every stage of every step.
-        lists
-            .list
-            .retain(|i, j| phase[i] != Phase::Boundary || phase[j] != Phase::Boundary);
+        // instead of skipped at every stage of every step (the active build never keeps them).
+        if !self.num.active_walls {
+            lists
+                .list
+                .retain(|i, j| phase[i] != Phase::Boundary || phase[j] != Phase::Boundary);
+        }
         lists.x_built.clone_from(&self.store.position);
         lists.builds += 1;
     }

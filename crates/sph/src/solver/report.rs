@@ -20,6 +20,10 @@ impl<const D: usize> Sph<D> {
         put("cell_size_m", serde_json::json!(self.kernel.h));
         put("wall_particles", serde_json::json!(self.walls.particles));
         put(
+            "active_wall_particles",
+            self.lists.active.facts(self.walls.particles),
+        );
+        put(
             "neighbour_list_builds",
             serde_json::json!(self.lists.builds),
         );
