@@ -116,6 +116,9 @@ pub struct PassInput<'a, const D: usize> {
     /// Multiphase form only: artificial viscosity α of the particle's material (empty
     /// otherwise).
     pub alpha: &'a [f64],
+    /// Wall particles out of reach of the moving material, skipped: their list is empty and
+    /// their outputs keep the wall defaults the solver set at the list build (empty: none).
+    pub idle: &'a [bool],
 }
 
 /// Constants of the pass.
@@ -201,6 +204,9 @@ pub fn interact<
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, (o, l))| {
+            if inp.idle.get(i) == Some(&true) {
+                return;
+            }
             if inp.pd[i].wall() {
                 *o = wall_particle::<D, S>(i, inp, nl, prm);
             } else {
@@ -231,6 +237,9 @@ pub fn interact_multi<
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, (o, l))| {
+            if inp.idle.get(i) == Some(&true) {
+                return;
+            }
             if inp.pd[i].wall() {
                 *o = wall_particle::<D, S>(i, inp, nl, prm);
                 return;

@@ -3,8 +3,9 @@
 //! scene with the switch off, every wall particle stepped. Tolerance: none — the run folders
 //! (series.csv, energy.csv, deposit.csv and every VTK snapshot, wall particles included) must
 //! be equal byte for byte, since an inactive wall particle's list would have been empty and
-//! every list keeps its order. Over the solver's paths: a 2D dam break in a tank (EOS water,
-//! symplectic, Adami), a Mohr–Coulomb block on a friction slope (full stress, artificial
+//! every list keeps its order, and with the symplectic scheme the per-step loops that skip the
+//! idle walls leave them the values the full loops give them. Over the solver's paths: a 2D
+//! dam break in a tank (EOS water, symplectic, Adami; and on dynamic walls), a Mohr–Coulomb block on a friction slope (full stress, artificial
 //! stress), a Bingham block sliding down a 3D heightfield (the terrain scenes' case), water at
 //! rest in a 3D tank, a Drucker–Prager collapse with Verlet and dynamic walls (wall densities
 //! by continuity), a periodic channel (images across the ends) and a saturated sand wedge
@@ -115,6 +116,21 @@ fn a_dam_break_in_a_tank_is_the_same() {
       "probes": {"tracked": [{"name": "toe", "initial_position": [0.3, 0.0]}]}
     }"#;
     check::<2>(json, "dam");
+}
+
+#[test]
+fn a_dam_break_on_dynamic_walls_is_the_same() {
+    // Dynamic boundaries with the symplectic scheme: idle walls keep their continuity density.
+    let json = r#"{
+      "name": "dam-dyn", "dimension": 2, "gravity": [0.0, -9.81], "dp": 0.02,
+      "domain": {"min": [-0.2, -0.2], "max": [1.6, 0.8]},
+      "materials": {"water": {"density": 1000.0, "rheology": {"law": "newtonian", "viscosity": 0.001}}},
+      "bodies": [{"shape": {"box": {"min": [0.0, 0.0], "max": [0.3, 0.4]}}, "material": "water", "phase": "water"}],
+      "boundaries": [{"geometry": {"container": {"min": [0.0, 0.0], "max": [1.4, 0.6], "open_top": true}}}],
+      "end_time": 0.25, "output": {"interval": 0.05},
+      "numerics": {"sph": {"boundary": "dynamic"}}
+    }"#;
+    check::<2>(json, "dam-dyn");
 }
 
 #[test]

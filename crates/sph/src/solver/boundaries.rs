@@ -174,50 +174,69 @@ impl<const D: usize> Sph<D> {
         let (pres, dens) = (&st.pressure, &st.density);
         // Multiphase: each wall particle's nearest material (`Masks::wall_material`).
         let nearest = self.multi.as_ref().map(|m| &m.masks.wall_material[..]);
+        let wall_state = |i: usize| {
+            let only = nearest.map(|m| m[i]);
+            let (mut sw, mut sp, mut sg) = (0.0, 0.0, 0.0);
+            for &j in nl.of(i) {
+                let j = j as usize;
+                if phase[j] == Phase::Boundary || only.is_some_and(|m| material[j] != m) {
+                    continue;
+                }
+                let r = delta(&periodic, &position[i], &position[j]);
+                let w = kernel.w(r.norm());
+                sw += w;
+                sp += pres[j] * w;
+                sg += dens[j] * g.dot(&r) * w;
+            }
+            if sw == 0.0 {
+                return (0.0, wall.rho0, true);
+            }
+            let (p_f, p_g) = (sp / sw, sg / sw);
+            // Dry: the hydrostatic extrapolation puts this wall particle above the material
+            // it sees (p_g < 0) and the total is negative. Such a particle stands where the
+            // material has a free surface, so it must act like the missing material beyond
+            // that surface (no pressure force), not like material at p = 0, which pushes
+            // the surface particles next to a wall down and away from it.
+            let dry = p_f + p_g < 0.0 && p_g < 0.0;
+            let p = (p_f + p_g).max(0.0);
+            (p, wall.density_at(p), dry)
+        };
         let mut walls = std::mem::take(&mut self.work.wall_state);
-        (0..st.len())
-            .into_par_iter()
-            .with_min_len(1024)
-            .map(|i| {
-                if phase[i] != Phase::Boundary {
-                    return (pres[i], dens[i], false);
-                }
-                let only = nearest.map(|m| m[i]);
-                let (mut sw, mut sp, mut sg) = (0.0, 0.0, 0.0);
-                for &j in nl.of(i) {
-                    let j = j as usize;
-                    if phase[j] == Phase::Boundary || only.is_some_and(|m| material[j] != m) {
-                        continue;
+        if self.lists.idle_now().is_empty() {
+            (0..st.len())
+                .into_par_iter()
+                .with_min_len(1024)
+                .map(|i| {
+                    if phase[i] != Phase::Boundary {
+                        (pres[i], dens[i], false)
+                    } else {
+                        wall_state(i)
                     }
-                    let r = delta(&periodic, &position[i], &position[j]);
-                    let w = kernel.w(r.norm());
-                    sw += w;
-                    sp += pres[j] * w;
-                    sg += dens[j] * g.dot(&r) * w;
-                }
-                if sw == 0.0 {
-                    return (0.0, wall.rho0, true);
-                }
-                let (p_f, p_g) = (sp / sw, sg / sw);
-                // Dry: the hydrostatic extrapolation puts this wall particle above the material
-                // it sees (p_g < 0) and the total is negative. Such a particle stands where the
-                // material has a free surface, so it must act like the missing material beyond
-                // that surface (no pressure force), not like material at p = 0, which pushes
-                // the surface particles next to a wall down and away from it.
-                let dry = p_f + p_g < 0.0 && p_g < 0.0;
-                let p = (p_f + p_g).max(0.0);
-                (p, wall.density_at(p), dry)
-            })
-            .collect_into_vec(&mut walls);
-        (
-            st.pressure.par_iter_mut(),
-            st.density.par_iter_mut(),
-            self.work.dry.par_iter_mut(),
-            walls.par_iter(),
-        )
-            .into_par_iter()
-            .with_min_len(4096)
-            .for_each(|(p, r, d, w)| (*p, *r, *d) = *w);
+                })
+                .collect_into_vec(&mut walls);
+            (
+                st.pressure.par_iter_mut(),
+                st.density.par_iter_mut(),
+                self.work.dry.par_iter_mut(),
+                walls.par_iter(),
+            )
+                .into_par_iter()
+                .with_min_len(4096)
+                .for_each(|(p, r, d, w)| (*p, *r, *d) = *w);
+        } else {
+            // Idle walls keep what the first stage after the build gave them (`Neighbours::idle_now`);
+            // moving particles keep their pressure, density and dry = false.
+            let busy = &self.lists.busy_walls;
+            busy.par_iter()
+                .with_min_len(256)
+                .map(|&i| wall_state(i as usize))
+                .collect_into_vec(&mut walls);
+            let dry = &mut self.work.dry;
+            for (&i, &(p, r, d)) in busy.iter().zip(walls.iter()) {
+                let i = i as usize;
+                (st.pressure[i], st.density[i], dry[i]) = (p, r, d);
+            }
+        }
         self.work.wall_state = walls;
     }
 
@@ -263,6 +282,7 @@ impl<const D: usize> Sph<D> {
         let adami = self.num.boundary == BoundaryModel::Adami;
         let material = &st.material;
         let nearest = self.multi.as_ref().map(|m| &m.masks.wall_material[..]);
+        let idle = self.lists.idle_now();
         self.work.vg.resize(n, SVector::zeros());
         self.work
             .vg
@@ -270,6 +290,10 @@ impl<const D: usize> Sph<D> {
             .enumerate()
             .with_min_len(1024)
             .for_each(|(i, vg)| {
+                // Idle walls keep the zero ghost velocity of an empty list.
+                if idle.get(i) == Some(&true) {
+                    return;
+                }
                 if phase[i] != Phase::Boundary {
                     *vg = velocity[i];
                     return;

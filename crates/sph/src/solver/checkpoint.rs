@@ -53,6 +53,9 @@ impl<const D: usize> Sph<D> {
         self.lists.list = NeighbourList::from_flat(&counts, &indices)?;
         self.lists.x_built = vectors(r.f64s("x_built")?, "x_built")?;
         self.lists.near_wall = r.u32s("near_wall")?.into_iter().map(|b| b != 0).collect();
+        // No idle walls until the next build: the full loops give every particle its values.
+        self.lists.idle.clear();
+        self.lists.busy_walls.clear();
         self.cols.full = r.f64s("full")?;
         self.cols.normal = vectors(r.f64s("normal")?, "normal")?;
         self.cols.mu = r.f64s("mu")?;

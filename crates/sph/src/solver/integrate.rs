@@ -24,10 +24,13 @@ impl<const D: usize> Saved<D> {
 impl<const D: usize> Sph<D> {
     /// Symplectic predictor: half a step with the derivatives of the first pass.
     pub(super) fn predict(&mut self, dt: f64) {
+        let idle = self.lists.idle.as_slice();
         let st = &mut self.store;
-        self.saved.x.clone_from(&st.position);
-        self.saved.v.clone_from(&st.velocity);
-        self.saved.rho.clone_from(&st.density);
+        let n = st.len();
+        let sv = &mut self.saved;
+        sv.x.resize(n, SVector::zeros());
+        sv.v.resize(n, SVector::zeros());
+        sv.rho.resize(n, 0.0);
         let hdt = 0.5 * dt;
         let d = &self.deriv;
         let isw = &self.work.is_wall;
@@ -35,11 +38,19 @@ impl<const D: usize> Sph<D> {
             st.position.par_iter_mut(),
             st.velocity.par_iter_mut(),
             st.density.par_iter_mut(),
+            sv.x.par_iter_mut(),
+            sv.v.par_iter_mut(),
+            sv.rho.par_iter_mut(),
         )
             .into_par_iter()
             .enumerate()
             .with_min_len(2048)
-            .for_each(|(i, (x, v, rho))| {
+            .for_each(|(i, (x, v, rho, x0, v0, r0))| {
+                // Idle walls (`Neighbours::idle_now`): dρ/dt = 0 leaves them as they are, bit for bit.
+                if idle.get(i) == Some(&true) {
+                    return;
+                }
+                (*x0, *v0, *r0) = (*x, *v, *rho);
                 if !isw[i] {
                     *x += *v * hdt;
                     *v += d[i].acc * hdt;
@@ -52,6 +63,7 @@ impl<const D: usize> Sph<D> {
     /// Symplectic corrector: the whole step from the saved state with the derivatives of the
     /// second pass.
     pub(super) fn correct(&mut self, dt: f64) {
+        let idle = self.lists.idle.as_slice();
         let st = &mut self.store;
         let d = &self.deriv;
         let isw = &self.work.is_wall;
@@ -65,6 +77,9 @@ impl<const D: usize> Sph<D> {
             .enumerate()
             .with_min_len(2048)
             .for_each(|(i, (x, v, rho))| {
+                if idle.get(i) == Some(&true) {
+                    return;
+                }
                 if !isw[i] {
                     let vn = v0[i] + d[i].acc * dt;
                     *x = x0[i] + (v0[i] + vn) * (0.5 * dt);

@@ -27,6 +27,7 @@ impl<const D: usize> Sph<D> {
             wc: &self.work.wc,
             needs_grad: self.multi.as_ref().map_or(&[], |m| &m.masks.needs_grad[..]),
             alpha: self.multi.as_ref().map_or(&[], |m| &m.masks.alpha[..]),
+            idle: self.lists.idle_now(),
         };
         let h = self.kernel.h;
         let f = self.flags;

@@ -5,7 +5,8 @@
 
 use super::active::{masked_lists, reached, ActiveCount};
 use super::Sph;
-use crate::pass::delta;
+use crate::numerics::Integrator;
+use crate::pass::{delta, Deriv};
 use landslide_core::neighbour::{CellList, NeighbourList};
 use landslide_core::Phase;
 use nalgebra::SVector;
@@ -25,6 +26,32 @@ pub(super) struct Neighbours<const D: usize> {
     /// Wall particles whose lists were built (`active.rs`; all of them with
     /// `numerics.sph.active_walls: false`).
     pub active: ActiveCount,
+    /// Wall particles out of reach at the last build (`active.rs`), skipped by the per-step
+    /// loops after the first `Pressure` stage of the build's step; empty when none are
+    /// skipped (switch off, Verlet, a restored run before its next build).
+    pub idle: Vec<bool>,
+    /// The non-idle wall particles, in index order (the Adami stage's loop when skipping).
+    pub busy_walls: Vec<u32>,
+    /// Set by a build: the next `Pressure` stage runs over every particle, which gives the
+    /// idle walls their values for the whole interval (see `Neighbours::idle_now`).
+    pub fresh: bool,
+}
+
+impl<const D: usize> Neighbours<D> {
+    /// The idle wall particles the per-step loops skip (empty: skip nothing). An idle wall
+    /// particle has an empty list until the next build, so with the symplectic scheme every
+    /// value a stage gives it is the same at every stage of the interval: p = 0 and ρ = ρ0
+    /// (Adami; a dynamic wall keeps its ρ, since dρ/dt = 0 leaves it unchanged bit for bit),
+    /// zero ghost velocity, the wall defaults of the pass (set at the build). The first
+    /// `Pressure` stage after a build runs over every particle and writes them; the later
+    /// stages skip them.
+    pub fn idle_now(&self) -> &[bool] {
+        if self.fresh {
+            &[]
+        } else {
+            &self.idle
+        }
+    }
 }
 
 impl<const D: usize> Sph<D> {
@@ -71,6 +98,33 @@ impl<const D: usize> Sph<D> {
                 .filter(|&i| mask[i] && phase[i] == Phase::Boundary)
                 .count();
             lists.active.built(walls, lists.builds == 0);
+            // Symplectic only: with Verlet an idle wall's density still alternates between its
+            // two last values (ρ^{n+1} = ρ^{n−1} + 2 dt·0), which only the full loops follow.
+            lists.idle.clear();
+            lists.busy_walls.clear();
+            if self.num.integrator == Integrator::Symplectic {
+                lists
+                    .idle
+                    .extend((0..phase.len()).map(|i| phase[i] == Phase::Boundary && !mask[i]));
+                lists.busy_walls.extend(
+                    (0..phase.len())
+                        .filter(|&i| phase[i] == Phase::Boundary && mask[i])
+                        .map(|i| i as u32),
+                );
+                // The pass skips idle walls: their outputs are what the pass gives a wall
+                // without neighbours (indices were permuted, so the old entries are another's).
+                let idle = &lists.idle;
+                self.deriv
+                    .par_iter_mut()
+                    .enumerate()
+                    .with_min_len(4096)
+                    .for_each(|(i, d)| {
+                        if idle[i] {
+                            *d = Deriv::default();
+                        }
+                    });
+            }
+            lists.fresh = true;
         } else {
             lists.list = match &self.periodic {
                 None => cl.neighbour_list(radius),
@@ -78,6 +132,8 @@ impl<const D: usize> Sph<D> {
             };
             let walls = phase.iter().filter(|&&p| p == Phase::Boundary).count();
             lists.active.built(walls, lists.builds == 0);
+            lists.idle.clear();
+            lists.busy_walls.clear();
         }
         // Moving particles with a wall particle in their list: only they can reach a wall face
         // before the next build (the others are more than 2h(1 + skin) − dp/2 from every face

@@ -104,6 +104,8 @@ impl<const D: usize> Sph<D> {
         let (phase, material, density, mass) = (&st.phase, &st.material, &st.density, &st.mass);
         let (position, velocity) = (&st.position, &st.velocity);
         let (full, dry) = (&self.cols.full, &w.dry);
+        // Idle walls keep the inputs the first stage after the build gave them (`Neighbours::idle_now`).
+        let idle = self.lists.idle_now();
         (
             st.pressure.par_iter_mut(),
             st.volume.par_iter_mut(),
@@ -115,6 +117,9 @@ impl<const D: usize> Sph<D> {
             .enumerate()
             .with_min_len(1024)
             .for_each(|(i, (p, vol, pd, isw, kh))| {
+                if idle.get(i) == Some(&true) {
+                    return;
+                }
                 let wall = phase[i] == Phase::Boundary;
                 let mp = mats.of(phase, material, i);
                 let rho = density[i];
@@ -168,11 +173,15 @@ impl<const D: usize> Sph<D> {
             let stress = st.stress.as_deref();
             w.sr2.resize(n, SMatrix::zeros());
             let pr = &st.pressure;
+            let idle = self.lists.idle_now();
             w.sr2
                 .par_iter_mut()
                 .enumerate()
                 .with_min_len(1024)
                 .for_each(|(i, s)| {
+                    if idle.get(i) == Some(&true) {
+                        return;
+                    }
                     let rho = density[i];
                     let inv = 1.0 / (rho * rho);
                     if mats.of(phase, material, i).full_stress {
@@ -193,6 +202,7 @@ impl<const D: usize> Sph<D> {
         if self.flags.stress {
             self.ghost_velocities();
         }
+        self.lists.fresh = false;
     }
 
     /// Multiphase inputs of the pass with a full-stress law: the total stresses (σ′ − p_w I of
