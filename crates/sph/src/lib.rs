@@ -23,6 +23,7 @@
 //! | `solver/columns.rs` | the solver's per-particle columns permuted with the store (one `permute`) |
 //! | `solver/plan.rs` | `Flags` (the optional terms a scene needs), `Stage` and its names, the plan, the skipped terms, stage timing (`landslide_core::stages::StageClock`) |
 //! | `solver/neighbours.rs` | `Bin`: neighbour lists with the Verlet skin, sort by cell |
+//! | `solver/active.rs` | the wall particles within reach of the moving material (the only ones with a list), their counts |
 //! | `solver/pressure.rs` | `Pressure`: pressures and the inputs of the pass |
 //! | `solver/interact.rs` | `Interact`: the pass variant, local damping (`landslide_core::damping::cundall`), time-step maxima |
 //! | `solver/constitutive.rs` | `Constitutive`, `ArtificialStress`, `SmoothStress` |
@@ -141,6 +142,24 @@
 //! `still_water.rs`). Full-stress particles take the normal component of their wall-pair
 //! stress force. Friction walls limit the tangential traction to μ × the normal traction.
 //! Dynamic boundaries (Crespo et al. 2007) are available as `boundary: "dynamic"`.
+//!
+//! **Walls in reach** (`numerics.sph.active_walls`, default on; `solver/active.rs`). Wall work
+//! is proportional to the contact, not to the terrain: at each neighbour-list build a wall
+//! particle is *active* when its cell (cells of edge R/2, R = 2h(1 + skin) the list radius) is
+//! within two cells along every axis of a moving particle's cell, which holds every wall
+//! particle within R of the material; the skin is the margin for the motion until the next
+//! build, when the set is refreshed. Lists are built for the moving and the active particles
+//! only; with the symplectic scheme the per-step loops (Adami pressure, pass inputs, ghost
+//! velocities, the pass, predictor and corrector) skip the idle walls after the first
+//! `Pressure` stage of each build's step. Exact: an idle wall particle has no moving particle
+//! within R, so its list (wall–wall pairs are never kept) is empty and it is in no moving
+//! particle's list; every list keeps its order and an idle wall keeps the values an empty list
+//! gives it (p = 0, ρ = ρ0, dry; zero ghost velocity; the pass's wall defaults). Run folders are
+//! the same byte for byte with the switch off (`tests/active_walls.rs`, 8 scenes in 2D and 3D,
+//! VTK of the walls included). With Verlet only the lists are restricted (an idle wall's
+//! density still alternates between its two last values there). `summary.json`:
+//! `method_report.facts.active_wall_particles` (mean a step, least, most, last; and the wall
+//! particles of the scene).
 //!
 //! Elastoplastic (full-stress) particles, and next to walls:
 //! * their pairs with wall particles use `(σ_i⁻/ρ_i² + σ_w⁻/ρ_w²)·∇W`: the compressive part of

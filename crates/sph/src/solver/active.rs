@@ -21,6 +21,11 @@
 //! the skin is the margin that covers the motion between builds. With a periodic direction a
 //! moving particle within R of an end also reaches through its image one period away (the
 //! images the periodic list query adds).
+//!
+//! The same argument lets the per-step loops skip the idle (inactive) walls between builds
+//! with the symplectic scheme (`Neighbours::idle_now`): every value a stage gives an idle
+//! wall is the same at every stage of the interval, written once by the first `Pressure`
+//! stage after the build.
 
 use landslide_core::neighbour::{CellList, NeighbourList, Periodic};
 use landslide_core::Phase;
