@@ -4,7 +4,10 @@
 //! read them), the neighbour list as built (its order is the summation order; a rebuild at
 //! the restored positions would sum in another order), the positions it was built at, and
 //! the solver's own per-particle columns (wall normals and contact kinds, permuted with the
-//! store; EOS viscosities; Verlet history). Everything else is rebuilt every step.
+//! store; EOS viscosities; Verlet history) and, last, the counts of active wall particles
+//! (`active.rs`; optional, so that a checkpoint written before them still restores). The idle
+//! walls' mask is not kept: a restored run steps every particle until its next list build,
+//! which gives the same values. Everything else is rebuilt every step.
 
 use super::Sph;
 use landslide_core::checkpoint::{StateReader, StateWriter};
@@ -31,6 +34,13 @@ impl<const D: usize> Sph<D> {
         w.f64s("eta", &self.cols.eta);
         w.f64s("prev_v", &flatten(&self.cols.prev_v));
         w.f64s("prev_rho", &self.cols.prev_rho);
+        // Last: a checkpoint written before the active walls has no such field.
+        let a = &self.lists.active;
+        w.u64("active_last", a.last as u64);
+        w.u64("active_min", a.min as u64);
+        w.u64("active_max", a.max as u64);
+        w.u64("active_step_sum", a.step_sum);
+        w.u64("active_steps", a.steps);
     }
 
     pub(super) fn read_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
@@ -46,12 +56,23 @@ impl<const D: usize> Sph<D> {
         self.lists.list = NeighbourList::from_flat(&counts, &indices)?;
         self.lists.x_built = vectors(r.f64s("x_built")?, "x_built")?;
         self.lists.near_wall = r.u32s("near_wall")?.into_iter().map(|b| b != 0).collect();
+        // No idle walls until the next build: the full loops give every particle its values.
+        self.lists.idle.clear();
+        self.lists.busy_walls.clear();
         self.cols.full = r.f64s("full")?;
         self.cols.normal = vectors(r.f64s("normal")?, "normal")?;
         self.cols.mu = r.f64s("mu")?;
         self.cols.eta = r.f64s("eta")?;
         self.cols.prev_v = vectors(r.f64s("prev_v")?, "prev_v")?;
         self.cols.prev_rho = r.f64s("prev_rho")?;
+        if !r.finished() {
+            let a = &mut self.lists.active;
+            a.last = r.u64("active_last")? as usize;
+            a.min = r.u64("active_min")? as usize;
+            a.max = r.u64("active_max")? as usize;
+            a.step_sum = r.u64("active_step_sum")?;
+            a.steps = r.u64("active_steps")?;
+        }
         for (name, len) in [
             ("list", self.lists.list.len()),
             ("full", self.cols.full.len()),

@@ -3,8 +3,10 @@
 //! list, with the particles sorted by cell every `reorder_interval`-th build (store and the
 //! solver's columns permuted together).
 
+use super::active::{masked_lists, reached, ActiveCount};
 use super::Sph;
-use crate::pass::delta;
+use crate::numerics::Integrator;
+use crate::pass::{delta, Deriv};
 use landslide_core::neighbour::{CellList, NeighbourList};
 use landslide_core::Phase;
 use nalgebra::SVector;
@@ -21,6 +23,35 @@ pub(super) struct Neighbours<const D: usize> {
     pub near_wall: Vec<bool>,
     /// Number of builds.
     pub builds: usize,
+    /// Wall particles whose lists were built (`active.rs`; all of them with
+    /// `numerics.sph.active_walls: false`).
+    pub active: ActiveCount,
+    /// Wall particles out of reach at the last build (`active.rs`), skipped by the per-step
+    /// loops after the first `Pressure` stage of the build's step; empty when none are
+    /// skipped (switch off, Verlet, a restored run before its next build).
+    pub idle: Vec<bool>,
+    /// The non-idle wall particles, in index order (the Adami stage's loop when skipping).
+    pub busy_walls: Vec<u32>,
+    /// Set by a build: the next `Pressure` stage runs over every particle, which gives the
+    /// idle walls their values for the whole interval (see `Neighbours::idle_now`).
+    pub fresh: bool,
+}
+
+impl<const D: usize> Neighbours<D> {
+    /// The idle wall particles the per-step loops skip (empty: skip nothing). An idle wall
+    /// particle has an empty list until the next build, so with the symplectic scheme every
+    /// value a stage gives it is the same at every stage of the interval: p = 0 and ρ = ρ0
+    /// (Adami; a dynamic wall keeps its ρ, since dρ/dt = 0 leaves it unchanged bit for bit),
+    /// zero ghost velocity, the wall defaults of the pass (set at the build). The first
+    /// `Pressure` stage after a build runs over every particle and writes them; the later
+    /// stages skip them.
+    pub fn idle_now(&self) -> &[bool] {
+        if self.fresh {
+            &[]
+        } else {
+            &self.idle
+        }
+    }
 }
 
 impl<const D: usize> Sph<D> {
@@ -56,14 +87,57 @@ impl<const D: usize> Sph<D> {
             cl.mark_permuted();
         }
         let lists = &mut self.lists;
-        lists.list = match &self.periodic {
-            None => cl.neighbour_list(radius),
-            Some(p) => cl.neighbour_list_periodic(radius, p),
-        };
+        let phase = &self.store.phase;
+        let position = &self.store.position;
+        if self.num.active_walls {
+            // Lists for the moving particles and the wall particles within reach only, each
+            // as the full build below gives it (`active.rs`).
+            let mask = reached(position, phase, radius, self.periodic);
+            lists.list = masked_lists(&cl, position, phase, &mask, radius, self.periodic);
+            let walls = (0..phase.len())
+                .filter(|&i| mask[i] && phase[i] == Phase::Boundary)
+                .count();
+            lists.active.built(walls, lists.builds == 0);
+            // Symplectic only: with Verlet an idle wall's density still alternates between its
+            // two last values (ρ^{n+1} = ρ^{n−1} + 2 dt·0), which only the full loops follow.
+            lists.idle.clear();
+            lists.busy_walls.clear();
+            if self.num.integrator == Integrator::Symplectic {
+                lists
+                    .idle
+                    .extend((0..phase.len()).map(|i| phase[i] == Phase::Boundary && !mask[i]));
+                lists.busy_walls.extend(
+                    (0..phase.len())
+                        .filter(|&i| phase[i] == Phase::Boundary && mask[i])
+                        .map(|i| i as u32),
+                );
+                // The pass skips idle walls: their outputs are what the pass gives a wall
+                // without neighbours (indices were permuted, so the old entries are another's).
+                let idle = &lists.idle;
+                self.deriv
+                    .par_iter_mut()
+                    .enumerate()
+                    .with_min_len(4096)
+                    .for_each(|(i, d)| {
+                        if idle[i] {
+                            *d = Deriv::default();
+                        }
+                    });
+            }
+            lists.fresh = true;
+        } else {
+            lists.list = match &self.periodic {
+                None => cl.neighbour_list(radius),
+                Some(p) => cl.neighbour_list_periodic(radius, p),
+            };
+            let walls = phase.iter().filter(|&&p| p == Phase::Boundary).count();
+            lists.active.built(walls, lists.builds == 0);
+            lists.idle.clear();
+            lists.busy_walls.clear();
+        }
         // Moving particles with a wall particle in their list: only they can reach a wall face
         // before the next build (the others are more than 2h(1 + skin) − dp/2 from every face
         // and move less than half the skin meanwhile), so only they need the kinematic contact.
-        let phase = &self.store.phase;
         {
             let nl = &lists.list;
             lists.near_wall.clear();
@@ -79,10 +153,12 @@ impl<const D: usize> Sph<D> {
         }
         // Wall particles only ever sum over moving neighbours (Adami extrapolation, ghost
         // velocities, continuity of dynamic walls): wall–wall pairs are dropped once per build
-        // instead of skipped at every stage of every step.
-        lists
-            .list
-            .retain(|i, j| phase[i] != Phase::Boundary || phase[j] != Phase::Boundary);
+        // instead of skipped at every stage of every step (the active build never keeps them).
+        if !self.num.active_walls {
+            lists
+                .list
+                .retain(|i, j| phase[i] != Phase::Boundary || phase[j] != Phase::Boundary);
+        }
         lists.x_built.clone_from(&self.store.position);
         lists.builds += 1;
     }
