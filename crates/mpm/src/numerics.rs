@@ -134,12 +134,13 @@ pub struct MpmNumerics {
     /// smaller for no change in the drained or consolidating response: README, "Water").
     pub water_bulk_modulus: Option<f64>,
     /// Free water as its own grid field, meeting the saturated soil through the interface
-    /// condition and exchanging water with the pores (`crate::water::interface`). Default
+    /// condition, exchanging water with the pores (`crate::water::interface`) and, where the
+    /// soil closes over it, keeping the pores' pressure (`crate::water::equalise`). Default
     /// false: free and pore water share one water field (the formulation up to d3cd0af). Not
-    /// yet the default: measured (crates/mpm/WATER_RESULTS.md), with it rzadkiewicz-2d and
-    /// submerged-column-2d at k × 10 run to their end where the shared field blew up, but the
-    /// default submerged column stops at 1.66 s (a free-water point trapped under the sand at
-    /// the toe, compressed to 2 ρ0), where the shared field reached 4.68 s.
+    /// yet the default: measured (crates/mpm/WATER_RESULTS.md, dp 0.005), submerged-column-2d
+    /// now runs to its end with it (before the pressure exchange it stopped at 1.41 s, a
+    /// free-water point closed over by the sand expanded to ρ0/2), but its runout at 1.5 s is
+    /// 0.128 m against 0.170 m with the shared field and 0.192 m measured by paper 002.
     pub free_water_field: bool,
     /// One periodic direction (default none): `{"axis": 0, "min": 0.0, "max": 0.3}`, the
     /// shape of `numerics.sph.periodic`. Points leaving at one end re-enter at the other and

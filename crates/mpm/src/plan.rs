@@ -65,6 +65,9 @@ pub enum Stage {
     ConstitutiveTwoPhase,
     /// Water exchanged between the free-water points and the pores through the interface.
     WaterExchange,
+    /// Water exchanged between each free-water point and the pores around it at the Darcy
+    /// rate of their pressure difference (`crate::water::equalise`).
+    WaterEqualise,
     // The periodic direction (`numerics.mpm.periodic` only; `crate::periodic`).
     /// Ghost nodes' mass, momentum and force added to their canonical images and copied back.
     PeriodicFold,
@@ -104,6 +107,7 @@ impl Stage {
                 "velocity gradients + porosity, pore pressure, effective stress"
             }
             Stage::WaterExchange => "free water <-> pore water exchange at the interface",
+            Stage::WaterEqualise => "free water <-> pore pressure equalisation (Darcy)",
             Stage::PeriodicFold => "periodic fold of ghost nodes",
             Stage::PeriodicSync => "periodic sync of ghost nodes",
             Stage::PeriodicWrap => "periodic wrap of points",
@@ -212,6 +216,7 @@ pub fn build_plan<const D: usize>(
     stages.push(pick(Stage::Constitutive, Stage::ConstitutiveTwoPhase));
     if two_phase && num.free_water_field {
         stages.push(Stage::WaterExchange);
+        stages.push(Stage::WaterEqualise);
     }
     stages.push(Stage::Move);
     if periodic {

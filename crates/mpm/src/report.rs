@@ -133,6 +133,7 @@ impl<const D: usize> Mpm<D> {
                         + w.node_exchange.capacity())
                         * 8
                     + w.node_target.capacity() * 4
+                    + w.equalise.heap_bytes()
             })
     }
 }

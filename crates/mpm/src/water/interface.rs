@@ -73,6 +73,10 @@
 //! soil surface in air) and for what a free-water point at its least mass
 //! ([`MIN_FREE_MASS`] of its seeded mass; points are never deleted) cannot give: both are
 //! counted in the report's fact `water_exchange_unmatched_m3` (m³, m² per unit width in 2D).
+//!
+//! **What this does not do**: tie the free water's pressure to the pores'. Free water that
+//! the soil closes over has its velocity set by the soil around it and no free water to push
+//! against; its pressure continuity with the pores is the next stage's (`super::equalise`).
 
 use super::Carrier;
 use crate::grid::Layout;

@@ -13,10 +13,13 @@
 //!
 //! The stages are in [`grid`] (water nodes, drag, water contact), [`interface`] (free water
 //! against the soil: the interface condition and the water exchanged through it),
+//! [`equalise`] (pressure continuity: free water the soil closes over exchanges water with
+//! the pores at the Darcy rate of their pressure difference),
 //! [`transfer`] (P2G, G2P, MUSL remap of the fields) and [`constitutive`] (porosity, pore
 //! pressure, effective stress). The initial state (hydrostatic p_w, geostatic σ′) is in `geostatic.rs`.
 
 pub mod constitutive;
+pub mod equalise;
 pub mod grid;
 pub mod interface;
 pub mod transfer;
@@ -96,6 +99,8 @@ pub struct WaterState<const D: usize> {
     pub node_outflow: Vec<f64>,
     pub node_target: Vec<u32>,
     pub node_exchange: Vec<f64>,
+    /// Scratch of the pressure exchange (`equalise`).
+    pub equalise: equalise::EqualiseScratch,
 }
 
 /// The two-phase set-up of a scene.
