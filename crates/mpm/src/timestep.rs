@@ -2,11 +2,13 @@
 //! point, the bulk viscosity of the smoothed EOS materials and the viscous bound.
 
 use crate::solver::Mpm;
+use crate::water::Carrier;
 use rayon::prelude::*;
 
 impl<const D: usize> Mpm<D> {
     /// `dt = C dx / (c_p + |v|max)` with c_p the largest wave speed of the scene's materials
-    /// (EOS c0 or √((K + 4G/3)/ρ)), and `dt ≤ C_ν ρ0 dx²/η_max` for viscous laws.
+    /// (EOS c0 or √((K + 4G/3)/ρ); two-phase: at the least porosity of the saturated points
+    /// when it is below the initial one), and `dt ≤ C_ν ρ0 dx²/η_max` for viscous laws.
     pub(crate) fn stable_time_step(&self) -> f64 {
         let vmax = self
             .store
@@ -20,7 +22,29 @@ impl<const D: usize> Mpm<D> {
             (Some(_), Some(w)) => w.par_iter().map(|v| v.norm()).reduce(|| vmax, f64::max),
             _ => vmax,
         };
-        let c = self.models.iter().map(|m| m.wave_speed).fold(0.0, f64::max);
+        let mut c = self.models.iter().map(|m| m.wave_speed).fold(0.0, f64::max);
+        // Two-phase: a skeleton compressed below its initial porosity stiffens its pore
+        // water (`crate::water::TwoPhase::wave_speed_at`); the least porosity of the
+        // saturated points bounds the wave speed of every saturated material it is below.
+        if let (Some(ws), Some(porosity)) = (&self.water, &self.store.porosity) {
+            let setup = &ws.setup;
+            let (phase, material) = (&self.store.phase, &self.store.material);
+            let least = porosity
+                .par_iter()
+                .enumerate()
+                .filter(|&(p, _)| {
+                    matches!(setup.carrier(phase[p], material[p]), Carrier::Saturated(_))
+                })
+                .map(|(_, &n)| n)
+                .reduce(|| f64::INFINITY, f64::min);
+            for (m, carrier) in setup.carriers.iter().enumerate() {
+                if let Carrier::Saturated(pore) = carrier {
+                    if least < pore.porosity {
+                        c = c.max(setup.wave_speed_at(m, least).unwrap_or(0.0));
+                    }
+                }
+            }
+        }
         let mut dt = self.num.cfl * self.dx / (c + vmax);
         // With the linear bulk viscosity Q = b1 c0 the stable step of a smoothed EOS material is
         // dx / (Q + √(Q² + c0²)) (Wilkins 1980; LS-DYNA theory manual, bulk viscosity): 0.41 dx/c0

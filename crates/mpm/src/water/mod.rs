@@ -242,6 +242,33 @@ impl TwoPhase {
         }
     }
 
+    /// The fastest wave of saturated material `m` at porosity `n` below its initial one (m/s;
+    /// `None` for another carrier): the eigen-speed of [`TwoPhase::wave_speed`] with the
+    /// pore-water stiffness `K_w/n` and the solid's `(1 − n) ρ_s`. A skeleton compressed to a
+    /// porosity n stiffens its pore water as 1/n (the pore-pressure rate is `−(K_w/n)(…)`),
+    /// so a step sized for n0 is too long for it: measured on submerged-column-2d (dp 0.005,
+    /// free-water field), the energy-growth stop at 2.44 s came with sand points at n = 0.04
+    /// (n0 = 0.4) and pore pressures of ±3.6 MPa.
+    pub fn wave_speed_at(&self, m: usize, n: f64) -> Option<f64> {
+        let kw = self.bulk_modulus;
+        match self.carriers[m] {
+            Carrier::Saturated(p) => {
+                let rho_s = p.solid_fraction * p.saturated_density / (1.0 - p.porosity);
+                let rho_s_part = (1.0 - n) * rho_s;
+                let a11 = (p.skeleton_modulus + (1.0 - n).powi(2) * kw / n) / rho_s_part;
+                let a12 = kw / rho_s;
+                let a21 = (1.0 - n) * kw / (n * p.water_density);
+                let a22 = kw / p.water_density;
+                let tr = a11 + a22;
+                let det = a11 * a22 - a12 * a21;
+                let lambda = 0.5 * (tr + (tr * tr - 4.0 * det).max(0.0).sqrt());
+                let undrained = (p.skeleton_modulus + kw / n) / (rho_s_part + n * p.water_density);
+                Some(lambda.max(undrained).sqrt())
+            }
+            _ => None,
+        }
+    }
+
     /// `(K_w/n)/(K_w/n + M′)` of saturated material `m`: the share of a one-dimensional
     /// undrained load the pore water carries (1 for incompressible water).
     pub fn undrained_ratio(&self, m: usize) -> Option<f64> {
