@@ -138,9 +138,9 @@ pub struct MpmNumerics {
     /// soil closes over it, keeping the pores' pressure (`crate::water::equalise`). Default
     /// false: free and pore water share one water field (the formulation up to d3cd0af). Not
     /// yet the default: measured (crates/mpm/WATER_RESULTS.md, dp 0.005), submerged-column-2d
-    /// now runs to its end with it (before the pressure exchange it stopped at 1.41 s, a
-    /// free-water point closed over by the sand expanded to ρ0/2), but its runout at 1.5 s is
-    /// 0.128 m against 0.170 m with the shared field and 0.192 m measured by paper 002.
+    /// now runs to 3 s with it (before the pressure exchange it stopped at 1.41 s, a free-water
+    /// point closed over by the sand expanded to ρ0/2), but its runout at 1.5 s is 0.138 m
+    /// against 0.170 m with the shared field and 0.192 m measured by paper 002.
     pub free_water_field: bool,
     /// One periodic direction (default none): `{"axis": 0, "min": 0.0, "max": 0.3}`, the
     /// shape of `numerics.sph.periodic`. Points leaving at one end re-enter at the other and
