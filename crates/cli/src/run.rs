@@ -554,6 +554,16 @@ fn run_scene<const D: usize>(
     out: &Path,
     resume: Option<&Checkpoint>,
 ) -> Result<RunSummary, CliError> {
+    rayon::scope(|_| run_scene_on_worker(scene, text, spec, out, resume))
+}
+
+fn run_scene_on_worker<const D: usize>(
+    scene: &Scene<D>,
+    text: &str,
+    spec: &RunSpec,
+    out: &Path,
+    resume: Option<&Checkpoint>,
+) -> Result<RunSummary, CliError> {
     let (_lock, warning) = RunLock::acquire(out).map_err(|e| match e {
         LockError::Busy { .. } => CliError::Input(e.to_string()),
         LockError::Io { .. } => CliError::Output(e.to_string()),

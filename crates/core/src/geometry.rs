@@ -206,6 +206,21 @@ impl<const D: usize> Boundary<D> {
         }
     }
 
+    /// `Some((φ(x), n(x)))` when `x` is behind the surface (φ < 0), else `None`: the same
+    /// values as [`Boundary::distance_and_normal`], for the many queries (points near a
+    /// wall, each step) that only act behind it. A heightfield's sign is the side of the
+    /// height at (x, y) (see [`Heightfield::signed_distance_and_normal`]), so a point above
+    /// it costs one bilinear height instead of the closest-point search.
+    pub fn behind(&self, x: &SVector<f64, D>) -> Option<(f64, SVector<f64, D>)> {
+        if let Surface::Heightfield(hf) = &self.surface {
+            if D == 3 && hf.nx >= 2 && hf.ny >= 2 && !hf.is_below([x[0], x[1], x[2]]) {
+                return None;
+            }
+        }
+        let (d, n) = self.distance_and_normal(x);
+        (d < 0.0).then_some((d, n))
+    }
+
     /// `(φ(x), n(x))` with `n` a unit vector pointing toward the material side.
     pub fn distance_and_normal(&self, x: &SVector<f64, D>) -> (f64, SVector<f64, D>) {
         let far = (f64::INFINITY, SVector::<f64, D>::zeros());
@@ -708,6 +723,17 @@ impl Heightfield {
         }
         let q = [cx + u * s, cy + v * s, z00 + bu * u + (bv + c * u) * v];
         (g, q)
+    }
+
+    /// Whether `p` is strictly below the surface (its signed distance is negative): the test
+    /// [`Heightfield::signed_distance_and_normal`] takes its sign from, at the footprint-clamped
+    /// (x, y).
+    #[inline]
+    pub fn is_below(&self, p: [f64; 3]) -> bool {
+        let [xm, ym] = self.max_xy();
+        let px = p[0].clamp(self.origin[0], xm);
+        let py = p[1].clamp(self.origin[1], ym);
+        p[2] < self.height(px, py)
     }
 
     /// Exact signed distance to the bilinear surface and the unit normal toward the material

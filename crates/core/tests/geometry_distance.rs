@@ -484,3 +484,68 @@ fn polyline_sign_and_lipschitz_on_random_graphs() {
         }
     }
 }
+
+#[test]
+fn behind_is_the_distance_where_negative_and_none_elsewhere() {
+    // `Boundary::behind` must give exactly `distance_and_normal` where φ < 0 and None where
+    // φ ≥ 0 (it answers the projection's question without the closest-point search above a
+    // heightfield). Reference: `distance_and_normal` itself, compared bit for bit; cases:
+    // three random terrains of 3–6 nodes a side (slopes up to 2), points inside and outside
+    // the footprint, on the surface (φ = 0 exactly) and within 1e-9 m of it; a polyline and a
+    // container for the generic path.
+    let mut rng = Lcg(7);
+    for n in [3usize, 4, 6] {
+        let heights: Vec<Vec<f64>> = (0..n)
+            .map(|_| (0..n).map(|_| 2.0 * rng.next()).collect())
+            .collect();
+        let hf = Heightfield::from_spec(&HeightfieldSpec {
+            origin: [-1.0, 2.0],
+            spacing: 1.0,
+            heights,
+        })
+        .unwrap();
+        let b = boundary::<3>(Surface::Heightfield(hf.clone()));
+        let span = (n - 1) as f64;
+        let (mut below, mut above) = (0, 0);
+        for k in 0..400 {
+            let (x, y) = (
+                -2.0 + (span + 2.0) * rng.next(),
+                1.0 + (span + 2.0) * rng.next(),
+            );
+            let (cx, cy) = (x.clamp(-1.0, -1.0 + span), y.clamp(2.0, 2.0 + span));
+            let z = match k % 4 {
+                0 => hf.height(cx, cy),
+                1 => hf.height(cx, cy) - 1e-9,
+                _ => -0.5 + 3.0 * rng.next(),
+            };
+            let p = Vector3::new(x, y, z);
+            let (d, nrm) = b.distance_and_normal(&p);
+            match b.behind(&p) {
+                Some((db, nb)) => {
+                    assert!(d < 0.0, "behind at φ = {d} ({p:?})");
+                    assert_eq!((db, nb), (d, nrm));
+                    below += 1;
+                }
+                None => {
+                    assert!(d >= 0.0, "not behind at φ = {d} ({p:?})");
+                    above += 1;
+                }
+            }
+        }
+        assert!(below > 50 && above > 50, "{below} below, {above} above");
+    }
+    let line = boundary::<2>(Surface::Polyline(vec![[0.0, 0.0], [1.0, 0.0], [2.0, 1.0]]));
+    assert_eq!(line.behind(&Vector2::new(0.5, 0.3)), None);
+    assert_eq!(
+        line.behind(&Vector2::new(0.5, -0.2)),
+        Some(line.distance_and_normal(&Vector2::new(0.5, -0.2)))
+    );
+    let tank = boundary::<2>(Surface::Container {
+        min: vec![0.0, 0.0],
+        max: vec![1.0, 1.0],
+        open_top: true,
+    });
+    assert_eq!(tank.behind(&Vector2::new(0.5, 0.5)), None);
+    let out = Vector2::new(-0.1, 0.5);
+    assert_eq!(tank.behind(&out), Some(tank.distance_and_normal(&out)));
+}

@@ -5,6 +5,7 @@
 
 use crate::materials::MaterialModel;
 use crate::numerics::MpmNumerics;
+use crate::parallel::{POINTS_PER_HEAVY_TASK, POINTS_PER_TASK};
 use crate::solver::Mpm;
 use crate::transfer::gradient;
 use landslide_rheology::{PressureSource, Rheology, StressInput};
@@ -82,6 +83,7 @@ impl<const D: usize> Mpm<D> {
         let stress = st.stress.as_mut().expect("allocated in new");
         stress
             .par_iter_mut()
+            .with_min_len(POINTS_PER_HEAVY_TASK)
             .zip(st.volume.par_iter_mut())
             .zip(st.density.par_iter_mut())
             .zip(st.pressure.par_iter_mut())
@@ -164,6 +166,7 @@ impl<const D: usize> Mpm<D> {
             self.smoothing
                 .dj
                 .par_iter_mut()
+                .with_min_len(POINTS_PER_HEAVY_TASK)
                 .zip(self.smoothing.cell_of.par_iter_mut())
                 .enumerate()
                 .for_each(|(p, (dj, cell))| {
@@ -198,6 +201,7 @@ impl<const D: usize> Mpm<D> {
         let material = &st.material;
         st.volume
             .par_iter_mut()
+            .with_min_len(POINTS_PER_TASK)
             .zip(st.density.par_iter_mut())
             .zip(st.pressure.par_iter_mut())
             .zip(self.smoothing.dj.par_iter_mut())
@@ -227,6 +231,7 @@ impl<const D: usize> Mpm<D> {
         let (b1, dx) = (self.num.bulk_viscosity, self.dx);
         st.pressure
             .par_iter_mut()
+            .with_min_len(POINTS_PER_TASK)
             .zip(st.material.par_iter())
             .zip(self.smoothing.cell_of.par_iter())
             .zip(self.smoothing.dj.par_iter())

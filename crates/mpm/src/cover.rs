@@ -2,6 +2,7 @@
 //! grid (the box of nodes covering the points' bounding box, `Grid::cover`), the points'
 //! shape-function stencils and their slab buckets for the deterministic scatter.
 
+use crate::parallel::{POINTS_PER_HEAVY_TASK, POINTS_PER_TASK};
 use crate::solver::Mpm;
 use crate::transfer::Stencil;
 use nalgebra::SVector;
@@ -32,6 +33,7 @@ impl<const D: usize> Mpm<D> {
             .store
             .position
             .par_iter()
+            .with_min_len(POINTS_PER_TASK)
             .fold(
                 || {
                     (
@@ -62,6 +64,7 @@ impl<const D: usize> Mpm<D> {
         self.stencils.resize(self.store.len(), Stencil::default());
         self.stencils
             .par_iter_mut()
+            .with_min_len(POINTS_PER_HEAVY_TASK)
             .zip(self.store.position.par_iter())
             .for_each(|(s, x)| *s = Stencil::new(shape, x, inv));
         self.slabs.build(&self.stencils, &self.grid.layout);

@@ -3,6 +3,7 @@
 //! they ended slightly behind (the point side of the contact; deep ones stop the run).
 
 use crate::numerics::{ShapeKind, Transfer};
+use crate::parallel::{POINTS_PER_HEAVY_TASK, POINTS_PER_TASK};
 use crate::solver::Mpm;
 use landslide_core::StepError;
 use nalgebra::{SMatrix, SVector};
@@ -23,6 +24,7 @@ impl<const D: usize> Mpm<D> {
                 self.store
                     .velocity
                     .par_iter_mut()
+                    .with_min_len(POINTS_PER_HEAVY_TASK)
                     .zip(self.v_move.par_iter_mut())
                     .enumerate()
                     .for_each(|(p, (v, vm))| {
@@ -51,6 +53,7 @@ impl<const D: usize> Mpm<D> {
                 self.store
                     .velocity
                     .par_iter_mut()
+                    .with_min_len(POINTS_PER_HEAVY_TASK)
                     .zip(self.v_move.par_iter_mut())
                     .zip(affine.par_iter_mut())
                     .enumerate()
@@ -86,6 +89,7 @@ impl<const D: usize> Mpm<D> {
         self.store
             .position
             .par_iter_mut()
+            .with_min_len(POINTS_PER_TASK)
             .zip(self.v_move.par_iter())
             .for_each(|(x, v)| *x += v * dt);
     }
@@ -105,6 +109,7 @@ impl<const D: usize> Mpm<D> {
             .store
             .position
             .par_iter_mut()
+            .with_min_len(POINTS_PER_HEAVY_TASK)
             .zip(self.store.velocity.par_iter_mut())
             .enumerate()
             .filter_map(|(p, (x, v))| {
@@ -119,8 +124,7 @@ impl<const D: usize> Mpm<D> {
                     return None;
                 }
                 for b in &contact.boundaries {
-                    let (d, n) = b.distance_and_normal(x);
-                    if d < 0.0 {
+                    if let Some((d, n)) = b.behind(x) {
                         if d < -tol {
                             return Some((p, -d));
                         }

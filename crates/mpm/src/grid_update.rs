@@ -4,6 +4,7 @@
 //! `contact.rs`).
 
 use crate::contact::apply_all;
+use crate::parallel::NODES_PER_TASK;
 use crate::solver::Mpm;
 use landslide_core::damping::cundall;
 use nalgebra::SVector;
@@ -13,14 +14,18 @@ impl<const D: usize> Mpm<D> {
     #[inline(never)]
     pub(crate) fn nodal_velocity(&mut self) {
         let (g, cut) = (self.gravity, self.mass_cut);
-        self.grid.nodes.par_iter_mut().for_each(|n| {
-            if n.mass > cut {
-                n.velocity_old = n.momentum / n.mass;
-                n.force += g * n.mass;
-            } else {
-                n.mass = 0.0;
-            }
-        });
+        self.grid
+            .nodes
+            .par_iter_mut()
+            .with_min_len(NODES_PER_TASK)
+            .for_each(|n| {
+                if n.mass > cut {
+                    n.velocity_old = n.momentum / n.mass;
+                    n.force += g * n.mass;
+                } else {
+                    n.mass = 0.0;
+                }
+            });
     }
 
     /// Local damping (Cundall 1987) of each node's unbalanced force against its velocity at
@@ -28,20 +33,28 @@ impl<const D: usize> Mpm<D> {
     #[inline(never)]
     pub(crate) fn damping(&mut self) {
         let alpha = self.num.damping;
-        self.grid.nodes.par_iter_mut().for_each(|n| {
-            if n.mass > 0.0 {
-                cundall(alpha, &mut n.force, &n.velocity_old);
-            }
-        });
+        self.grid
+            .nodes
+            .par_iter_mut()
+            .with_min_len(NODES_PER_TASK)
+            .for_each(|n| {
+                if n.mass > 0.0 {
+                    cundall(alpha, &mut n.force, &n.velocity_old);
+                }
+            });
     }
 
     #[inline(never)]
     pub(crate) fn integrate(&mut self, dt: f64) {
-        self.grid.nodes.par_iter_mut().for_each(|n| {
-            if n.mass > 0.0 {
-                n.velocity = n.velocity_old + n.force * (dt / n.mass);
-            }
-        });
+        self.grid
+            .nodes
+            .par_iter_mut()
+            .with_min_len(NODES_PER_TASK)
+            .for_each(|n| {
+                if n.mass > 0.0 {
+                    n.velocity = n.velocity_old + n.force * (dt / n.mass);
+                }
+            });
     }
 
     /// Contact on the interpolated velocities p/m, before the forces (the first of the two

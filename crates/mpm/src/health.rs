@@ -2,6 +2,7 @@
 //! the scene domain stops the run with the point's id), and the checks of the seeded points
 //! when the solver is built.
 
+use crate::parallel::POINTS_PER_TASK;
 use crate::solver::Mpm;
 use landslide_core::scene::{Scene, SceneError};
 use landslide_core::{ParticleStore, Phase, StepError};
@@ -93,6 +94,7 @@ impl<const D: usize> Mpm<D> {
         let suspect = st
             .position
             .par_iter()
+            .with_min_len(POINTS_PER_TASK)
             .zip(&st.velocity)
             .zip(&st.volume)
             .zip(stress)
@@ -112,6 +114,7 @@ impl<const D: usize> Mpm<D> {
         let domain = &self.domain;
         let bad = (0..st.len())
             .into_par_iter()
+            .with_min_len(POINTS_PER_TASK)
             .filter_map(|p| {
                 let id = st.id[p];
                 let x = &st.position[p];

@@ -143,6 +143,7 @@ mod health;
 pub mod materials;
 pub mod numerics;
 mod p2g;
+mod parallel;
 pub mod periodic;
 pub mod plan;
 mod report;

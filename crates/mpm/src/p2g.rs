@@ -2,6 +2,7 @@
 //! (the updated particle momenta scattered again). Both use the coloured deterministic scatter
 //! of `transfer.rs`.
 
+use crate::parallel::NODES_PER_TASK;
 use crate::solver::Mpm;
 use crate::transfer::scatter;
 use nalgebra::{Matrix3, SMatrix, SVector};
@@ -61,6 +62,7 @@ impl<const D: usize> Mpm<D> {
         self.grid
             .nodes
             .par_iter_mut()
+            .with_min_len(NODES_PER_TASK)
             .for_each(|n| n.momentum = SVector::zeros());
         let inv = self.inv_dx;
         let dx = self.dx;
@@ -101,11 +103,15 @@ impl<const D: usize> Mpm<D> {
                 |g, c| g.momentum = c.momentum,
             );
         }
-        self.grid.nodes.par_iter_mut().for_each(|n| {
-            if n.mass > 0.0 {
-                n.velocity = n.momentum / n.mass;
-            }
-        });
+        self.grid
+            .nodes
+            .par_iter_mut()
+            .with_min_len(NODES_PER_TASK)
+            .for_each(|n| {
+                if n.mass > 0.0 {
+                    n.velocity = n.momentum / n.mass;
+                }
+            });
     }
 }
 

@@ -1,6 +1,7 @@
 //! The time-step rule: the stable dt of the next step from the fastest wave, the fastest
 //! point, the bulk viscosity of the smoothed EOS materials and the viscous bound.
 
+use crate::parallel::POINTS_PER_TASK;
 use crate::solver::Mpm;
 use crate::water::Carrier;
 use rayon::prelude::*;
@@ -14,12 +15,17 @@ impl<const D: usize> Mpm<D> {
             .store
             .velocity
             .par_iter()
+            .with_min_len(POINTS_PER_TASK)
             .map(|v| v.norm())
             .reduce(|| 0.0, f64::max);
         // Two-phase: the pore water may outrun its skeleton (the materials' wave speeds are
         // the two-phase ones there, `crate::water::TwoPhase::wave_speed`).
         let vmax = match (&self.water, &self.store.water_velocity) {
-            (Some(_), Some(w)) => w.par_iter().map(|v| v.norm()).reduce(|| vmax, f64::max),
+            (Some(_), Some(w)) => w
+                .par_iter()
+                .with_min_len(POINTS_PER_TASK)
+                .map(|v| v.norm())
+                .reduce(|| vmax, f64::max),
             _ => vmax,
         };
         let mut c = self.models.iter().map(|m| m.wave_speed).fold(0.0, f64::max);
@@ -31,6 +37,7 @@ impl<const D: usize> Mpm<D> {
             let (phase, material) = (&self.store.phase, &self.store.material);
             let least = porosity
                 .par_iter()
+                .with_min_len(POINTS_PER_TASK)
                 .enumerate()
                 .filter(|&(p, _)| {
                     matches!(setup.carrier(phase[p], material[p]), Carrier::Saturated(_))

@@ -11,6 +11,7 @@
 //! * Gathers (G2P) are parallel over points and read the grid only.
 
 use crate::grid::{Grid, Layout, Node, SLAB_ROWS};
+use crate::parallel::POINTS_PER_HEAVY_TASK;
 use crate::shape::{Axis, Shape1};
 use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
@@ -332,6 +333,16 @@ impl Slabs {
     }
 }
 
+/// Slabs a thread scatters in one piece: all of them (no hand-off) when the scene has fewer
+/// points than [`POINTS_PER_HEAVY_TASK`], else one (the slabs hold very different numbers of points).
+fn slabs_per_task(slabs: &Slabs) -> usize {
+    if slabs.order.len() < POINTS_PER_HEAVY_TASK {
+        usize::MAX
+    } else {
+        1
+    }
+}
+
 /// Coloured deterministic scatter: `f(point, chunk, row_offset)` adds point `point`'s
 /// contributions into `chunk`, which starts at axis-0 row `row_offset`.
 pub fn scatter<const D: usize, F>(grid: &mut Grid<D>, slabs: &Slabs, f: F)
@@ -347,6 +358,7 @@ where
         }
         grid.nodes[skip..]
             .par_chunks_mut(span)
+            .with_min_len(slabs_per_task(slabs))
             .enumerate()
             .for_each(|(j, chunk)| {
                 let slab = 2 * j + colour;
@@ -379,6 +391,7 @@ where
         }
         grid.nodes[skip..]
             .par_chunks_mut(span)
+            .with_min_len(slabs_per_task(slabs))
             .zip(water[skip..].par_chunks_mut(span))
             .enumerate()
             .for_each(|(j, (chunk, wchunk))| {

@@ -57,6 +57,7 @@
 
 use super::{Carrier, CAVITATION_PRESSURE, MIN_POROSITY};
 use crate::constitutive::det;
+use crate::parallel::{POINTS_PER_HEAVY_TASK, POINTS_PER_TASK};
 use crate::solver::Mpm;
 use landslide_rheology::{PressureSource, Rheology, StressInput};
 use nalgebra::SMatrix;
@@ -113,6 +114,7 @@ impl<const D: usize> Mpm<D> {
         //    wait for it.
         stress
             .par_iter_mut()
+            .with_min_len(POINTS_PER_HEAVY_TASK)
             .zip(st.volume.par_iter_mut())
             .zip(st.density.par_iter_mut())
             .zip(st.pressure.par_iter_mut())
@@ -257,6 +259,7 @@ impl<const D: usize> Mpm<D> {
         let (sums, cell_of, gradient) = (&scratch.sums, &scratch.cell_of, &scratch.gradient);
         stress
             .par_iter_mut()
+            .with_min_len(POINTS_PER_TASK)
             .zip(st.density.par_iter())
             .zip(st.pressure.par_iter_mut())
             .zip(pore.par_iter_mut())

@@ -59,6 +59,7 @@
 //! (it is never deleted); what it cannot give stays in it.
 
 use super::Carrier;
+use crate::parallel::POINTS_PER_TASK;
 use crate::solver::Mpm;
 use rayon::prelude::*;
 
@@ -140,6 +141,7 @@ impl<const D: usize> Mpm<D> {
         let dims = D as f64;
         st.mass
             .par_iter_mut()
+            .with_min_len(POINTS_PER_TASK)
             .zip(st.volume.par_iter())
             .zip(st.density.par_iter_mut())
             .zip(pore.par_iter_mut())
@@ -225,18 +227,21 @@ impl<const D: usize> Mpm<D> {
 
         // 4. Each saturated point's share of its nodes' delivery, as pore pressure.
         let del = &sc.delivered;
-        pore.par_iter_mut().enumerate().for_each(|(q, pw)| {
-            if !saturated(q) {
-                return;
-            }
-            let xi = pos[q] * inv;
-            let mut rise = 0.0;
-            stencils[q].for_each(&layout, 0, inv, &xi, |k, w, _, _| {
-                if del[k] != 0.0 {
-                    rise += w * del[k] / pv[k];
+        pore.par_iter_mut()
+            .with_min_len(POINTS_PER_TASK)
+            .enumerate()
+            .for_each(|(q, pw)| {
+                if !saturated(q) {
+                    return;
                 }
+                let xi = pos[q] * inv;
+                let mut rise = 0.0;
+                stencils[q].for_each(&layout, 0, inv, &xi, |k, w, _, _| {
+                    if del[k] != 0.0 {
+                        rise += w * del[k] / pv[k];
+                    }
+                });
+                *pw += kw * rise;
             });
-            *pw += kw * rise;
-        });
     }
 }

@@ -36,6 +36,7 @@
 
 use super::interface;
 use crate::contact::{apply_condition, Condition};
+use crate::parallel::NODES_PER_TASK;
 use crate::solver::Mpm;
 use landslide_core::scene::ContactSpec;
 use nalgebra::SVector;
@@ -202,6 +203,7 @@ impl<const D: usize> Mpm<D> {
         self.grid
             .nodes
             .par_iter_mut()
+            .with_min_len(NODES_PER_TASK)
             .zip(water.nodes.par_iter_mut())
             .for_each(|(n, w)| {
                 if w.mass > cut {
@@ -241,6 +243,7 @@ impl<const D: usize> Mpm<D> {
         self.grid
             .nodes
             .par_iter_mut()
+            .with_min_len(NODES_PER_TASK)
             .zip(water.nodes.par_iter_mut())
             .for_each(|(n, w)| {
                 let (ms, mw) = (n.mass, w.mass);

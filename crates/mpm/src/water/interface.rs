@@ -80,6 +80,7 @@
 
 use super::Carrier;
 use crate::grid::Layout;
+use crate::parallel::{NODES_PER_TASK, POINTS_PER_TASK};
 use crate::solver::Mpm;
 use nalgebra::SVector;
 use rayon::prelude::*;
@@ -177,38 +178,56 @@ impl<const D: usize> Mpm<D> {
         // 1. Per node: its own outflow and, for a node without free water, where it goes.
         let outflow = &mut ws.node_outflow;
         outflow.clear();
-        outflow.par_extend(grid.nodes.par_iter().zip(wnodes.par_iter()).map(|(n, w)| {
-            if w.mass > 0.0 {
-                (w.velocity - n.velocity).dot(&w.pore_area)
-            } else {
-                0.0
-            }
-        }));
+        outflow.par_extend(
+            grid.nodes
+                .par_iter()
+                .with_min_len(NODES_PER_TASK)
+                .zip(wnodes.par_iter())
+                .map(|(n, w)| {
+                    if w.mass > 0.0 {
+                        (w.velocity - n.velocity).dot(&w.pore_area)
+                    } else {
+                        0.0
+                    }
+                }),
+        );
         let target = &mut ws.node_target;
         target.clear();
-        target.par_extend(wnodes.par_iter().enumerate().map(|(k, w)| {
-            if w.mass > 0.0 && w.free.volume == 0.0 {
-                facing(k, &w.pore_area, &layout).map_or(u32::MAX, |t| t as u32)
-            } else {
-                u32::MAX
-            }
-        }));
+        target.par_extend(
+            wnodes
+                .par_iter()
+                .with_min_len(NODES_PER_TASK)
+                .enumerate()
+                .map(|(k, w)| {
+                    if w.mass > 0.0 && w.free.volume == 0.0 {
+                        facing(k, &w.pore_area, &layout).map_or(u32::MAX, |t| t as u32)
+                    } else {
+                        u32::MAX
+                    }
+                }),
+        );
         // 2. Per node with free water: its own outflow and what its neighbours hand it, in a
         //    fixed neighbour order (deterministic).
         let exchange = &mut ws.node_exchange;
         exchange.clear();
-        exchange.par_extend(wnodes.par_iter().enumerate().map(|(k, w)| {
-            if w.free.volume == 0.0 {
-                return 0.0;
-            }
-            let mut e = outflow[k];
-            for_each_neighbour(k, &layout, |j| {
-                if target[j] == k as u32 {
-                    e += outflow[j];
-                }
-            });
-            e
-        }));
+        exchange.par_extend(
+            wnodes
+                .par_iter()
+                .with_min_len(NODES_PER_TASK)
+                .enumerate()
+                .map(|(k, w)| {
+                    if w.free.volume == 0.0 {
+                        return 0.0;
+                    }
+                    let mut e = outflow[k];
+                    for_each_neighbour(k, &layout, |j| {
+                        if target[j] == k as u32 {
+                            e += outflow[j];
+                        }
+                    });
+                    e
+                }),
+        );
         // What no free water takes: the outflow of nodes without free water that face none.
         let mut unmatched = 0.0;
         for (j, w) in wnodes.iter().enumerate() {
@@ -227,6 +246,7 @@ impl<const D: usize> Mpm<D> {
         short.resize(st.mass.len(), 0.0);
         st.mass
             .par_iter_mut()
+            .with_min_len(POINTS_PER_TASK)
             .zip(st.volume.par_iter_mut())
             .zip(short.par_iter_mut())
             .enumerate()

@@ -15,6 +15,7 @@
 
 use super::{interface, Carrier};
 use crate::p2g::stress_block;
+use crate::parallel::{NODES_PER_TASK, POINTS_PER_HEAVY_TASK};
 use crate::solver::Mpm;
 use crate::transfer::scatter2;
 use nalgebra::SVector;
@@ -167,6 +168,7 @@ impl<const D: usize> Mpm<D> {
         let water_velocity = st.water_velocity.as_mut().expect("allocated in new");
         st.velocity
             .par_iter_mut()
+            .with_min_len(POINTS_PER_HEAVY_TASK)
             .zip(water_velocity.par_iter_mut())
             .zip(self.v_move.par_iter_mut())
             .enumerate()
@@ -245,6 +247,7 @@ impl<const D: usize> Mpm<D> {
         self.grid
             .nodes
             .par_iter_mut()
+            .with_min_len(NODES_PER_TASK)
             .zip(ws.grid.nodes.par_iter_mut())
             .for_each(|(n, w)| {
                 n.momentum = SVector::zeros();
@@ -311,6 +314,7 @@ impl<const D: usize> Mpm<D> {
         self.grid
             .nodes
             .par_iter_mut()
+            .with_min_len(NODES_PER_TASK)
             .zip(ws.grid.nodes.par_iter_mut())
             .for_each(|(n, w)| {
                 if n.mass > 0.0 {
