@@ -229,6 +229,23 @@ fn granular_collapse(a: f64) -> Case {
                     Ok(r / l0)
                 },
             ),
+            // The same reference read at the robust front (the 99.5th percentile of the
+            // front coordinate, `runout_p995_m`): the farthest particle is a one-to-two-grain
+            // tail in SPH that lengthens with refinement (crates/sph/GRANULAR_RESULTS.md),
+            // while Lube et al. measured the edge of the deposit; both rows are kept.
+            metric(
+                "runout ΔL/L0 at rest, 99.5 % front",
+                reference,
+                source,
+                Tolerance::Relative(0.30),
+                move |o| {
+                    no_blow_up(o)?;
+                    let r = o.summary["runout_p995_m"]
+                        .as_f64()
+                        .ok_or("no robust runout in summary")?;
+                    Ok(r / l0)
+                },
+            ),
             metric(
                 "fastest particle / √(2 g H0)",
                 0.0,

@@ -166,22 +166,32 @@ fn draw_family(family: &str, rows: &[&Row], path: &Path) -> Result<bool, String>
                 continue;
             }
             let label = format!("{} {q}", method.to_uppercase());
-            if k % 2 == 0 {
-                chart
+            // One marker per quantity of the family (circle, cross, triangle, in turn).
+            match k % 3 {
+                0 => chart
                     .draw_series(mine.iter().map(|&p| Circle::new(p, 6, colour.filled())))
                     .map_err(|e| err(e.to_string()))?
                     .label(label)
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 5, colour.filled()));
-            } else {
-                chart
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 5, colour.filled())),
+                1 => chart
                     .draw_series(
                         mine.iter()
                             .map(|&p| Cross::new(p, 7, colour.stroke_width(2))),
                     )
                     .map_err(|e| err(e.to_string()))?
                     .label(label)
-                    .legend(move |(x, y)| Cross::new((x + 10, y), 5, colour.stroke_width(2)));
-            }
+                    .legend(move |(x, y)| Cross::new((x + 10, y), 5, colour.stroke_width(2))),
+                _ => chart
+                    .draw_series(
+                        mine.iter()
+                            .map(|&p| TriangleMarker::new(p, 7, colour.stroke_width(2))),
+                    )
+                    .map_err(|e| err(e.to_string()))?
+                    .label(label)
+                    .legend(move |(x, y)| {
+                        TriangleMarker::new((x + 10, y), 5, colour.stroke_width(2))
+                    }),
+            };
         }
     }
     chart

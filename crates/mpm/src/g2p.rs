@@ -2,9 +2,10 @@
 //! of the move velocity, the move of the points, and their projection back onto a boundary
 //! they ended slightly behind (the point side of the contact; deep ones stop the run).
 
-use crate::numerics::{ShapeKind, Transfer};
+use crate::numerics::{DampingOn, ShapeKind, Transfer};
 use crate::parallel::{POINTS_PER_HEAVY_TASK, POINTS_PER_TASK};
 use crate::solver::Mpm;
+use landslide_core::damping::cundall;
 use landslide_core::StepError;
 use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
@@ -17,6 +18,9 @@ impl<const D: usize> Mpm<D> {
         let stencils = &self.stencils;
         let n = self.store.len();
         self.v_move.resize(n, SVector::zeros());
+        if self.num.damping > 0.0 && self.num.damping_on == DampingOn::Points {
+            self.v_before_g2p.clone_from(&self.store.velocity);
+        }
         let pos = &self.store.position;
         match self.num.transfer {
             Transfer::FlipPic => {
@@ -82,6 +86,33 @@ impl<const D: usize> Mpm<D> {
                     });
             }
         }
+    }
+
+    /// Local damping (Cundall 1987) of each point's acceleration over the step
+    /// (`numerics.mpm.damping_on = "points"`), `Δv_p = v_p(G2P) − v_p(before)`: per component
+    /// `Δv ← Δv − α |Δv| sign(v_before)`, the rule SPH applies to each particle's acceleration
+    /// (`landslide_core::damping`), so both methods damp the same thing.
+    ///
+    /// On the nodes (the default) the rule meets forces that cancel between nodes (the shear
+    /// that carries a sliding body's basal friction into it is +F on the base nodes and −F
+    /// above), and it takes α of each |f_i|: α Σ|f_i| ≫ α |Σ f_i|. Measured (README,
+    /// "Damping"): `mediterranean-2d` loses 177 / 316 m of runout to α = 0.05 at dp 5 / 2.5 on
+    /// the nodes, 102 / 187 m on the points, SPH 50 / 87 m. The move velocity of this step
+    /// (`v_move`) is the grid's; the damped velocities reach the grid through the MUSL remap
+    /// and the next P2G.
+    #[inline(never)]
+    pub(crate) fn point_damping(&mut self) {
+        let alpha = self.num.damping;
+        self.store
+            .velocity
+            .par_iter_mut()
+            .with_min_len(POINTS_PER_TASK)
+            .zip(self.v_before_g2p.par_iter())
+            .for_each(|(v, v0)| {
+                let mut dv = *v - v0;
+                cundall(alpha, &mut dv, v0);
+                *v = v0 + dv;
+            });
     }
 
     #[inline(never)]

@@ -1,4 +1,4 @@
-//! The grid update stages: nodal velocity and gravity, local damping, the explicit integration
+//! The grid update stages: nodal velocity and gravity, local damping on the nodes, the explicit integration
 //! `v_i* = v_i + dt f_i/m_i`, and the three contact passes on the nodes (on the interpolated,
 //! the updated and the MUSL-remapped velocities; the rules and their cache are in
 //! `contact.rs`).
@@ -31,7 +31,7 @@ impl<const D: usize> Mpm<D> {
     /// Local damping (Cundall 1987) of each node's unbalanced force against its velocity at
     /// the start of the step.
     #[inline(never)]
-    pub(crate) fn damping(&mut self) {
+    pub(crate) fn nodal_damping(&mut self) {
         let alpha = self.num.damping;
         self.grid
             .nodes

@@ -43,6 +43,18 @@ pub enum Transfer {
     Apic,
 }
 
+/// What local damping acts on (`numerics.mpm.damping_on`).
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum DampingOn {
+    /// Each grid node's force (internal + gravity) against its velocity, before the update:
+    /// Anura3D's and FLAC's place, paper 002's runs. Default.
+    Nodes,
+    /// Each point's acceleration over the step (after G2P) against its velocity: the quantity
+    /// SPH damps per particle, so both methods apply the rule to the same motion.
+    Points,
+}
+
 /// Initial stress of the full-stress (elastoplastic) materials.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
@@ -83,6 +95,9 @@ pub struct MpmNumerics {
     pub sound_speed_factor: f64,
     /// Local (Cundall) damping α in `f_i ← f_i − α |f_i| sign(v_i)` per component. Default 0.
     pub damping: f64,
+    /// What the damping acts on: `nodes` (default) or `points` (see [`DampingOn`] and the
+    /// README's "Damping" for what each takes off `mediterranean-2d`).
+    pub damping_on: DampingOn,
     /// Initial stress of full-stress materials. Default `geostatic` (zero when gravity is zero).
     pub initial_stress: Option<InitialStress>,
     /// Override K0 for the geostatic stress. Default: measured from the law's own response
@@ -162,6 +177,7 @@ impl Default for MpmNumerics {
             viscous_cfl: 0.125,
             sound_speed_factor: 10.0,
             damping: 0.0,
+            damping_on: DampingOn::Nodes,
             initial_stress: None,
             k0: None,
             contact_distance: 1.0,

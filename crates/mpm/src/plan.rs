@@ -5,7 +5,7 @@
 
 use crate::geostatic;
 use crate::materials::MaterialModel;
-use crate::numerics::{MpmNumerics, Scheme};
+use crate::numerics::{DampingOn, MpmNumerics, Scheme};
 use landslide_core::scene::Scene;
 use landslide_rheology::PressureSource;
 
@@ -22,8 +22,11 @@ pub enum Stage {
     NodalVelocity,
     /// Terrain and wall contact on the interpolated nodal velocities p/m.
     InterpolatedContact,
-    /// Local (Cundall) damping of the unbalanced nodal force.
+    /// Local (Cundall) damping of the unbalanced nodal force (`damping_on = "nodes"`).
     Damping,
+    /// Local (Cundall) damping of each point's acceleration over the step, after G2P
+    /// (`damping_on = "points"`).
+    PointDamping,
     /// v_i ← v_i + dt f_i/m_i.
     Integrate,
     /// Terrain and wall contact on the nodes.
@@ -86,6 +89,7 @@ impl Stage {
             Stage::NodalVelocity => "nodal velocity + gravity",
             Stage::InterpolatedContact => "grid contact on interpolated velocities",
             Stage::Damping => "local damping",
+            Stage::PointDamping => "local damping of point accelerations",
             Stage::Integrate => "grid integrate",
             Stage::Contact => "grid contact (terrain, walls)",
             Stage::G2p => "G2P (particle velocity)",
@@ -183,7 +187,9 @@ pub fn build_plan<const D: usize>(
         }
     }
     if num.damping > 0.0 {
-        stages.push(Stage::Damping);
+        if num.damping_on == DampingOn::Nodes {
+            stages.push(Stage::Damping);
+        }
     } else {
         skipped.push("local damping (numerics.mpm.damping = 0)".to_string());
     }
@@ -198,6 +204,9 @@ pub fn build_plan<const D: usize>(
         stages.push(Stage::PeriodicSync);
     }
     stages.push(pick(Stage::G2p, Stage::G2pTwoPhase));
+    if num.damping > 0.0 && num.damping_on == DampingOn::Points {
+        stages.push(Stage::PointDamping);
+    }
     if num.scheme == Scheme::Musl {
         // Under periodicity the remap folds its own scatter (`p2g.rs`).
         stages.push(pick(Stage::Remap, Stage::RemapTwoPhase));

@@ -45,6 +45,8 @@ pub struct Mpm<const D: usize> {
     pub(crate) mass_cut: f64,
     /// Σ N_i v_i per point (the move velocity), scratch.
     pub(crate) v_move: Vec<SVector<f64, D>>,
+    /// The points' velocities before this step's G2P (kept only when local damping is on).
+    pub(crate) v_before_g2p: Vec<SVector<f64, D>>,
     // The boundaries: the rules and, per grid box, which nodes they act on.
     pub(crate) contact: Option<Contact<D>>,
     pub(crate) contact_cache: ContactCache<D>,
@@ -155,6 +157,7 @@ impl<const D: usize> Mpm<D> {
             slabs: Slabs::default(),
             mass_cut: 1e-9 * mean_mass,
             v_move: Vec::new(),
+            v_before_g2p: Vec::new(),
             contact_cache: ContactCache::new(contact.as_ref(), &num, dx),
             contact,
             periodic,
@@ -226,7 +229,8 @@ impl<const D: usize> Mpm<D> {
             Stage::Stencils => self.build_stencils(),
             Stage::P2g => self.p2g(),
             Stage::NodalVelocity => self.nodal_velocity(),
-            Stage::Damping => self.damping(),
+            Stage::Damping => self.nodal_damping(),
+            Stage::PointDamping => self.point_damping(),
             Stage::Integrate => self.integrate(dt),
             Stage::InterpolatedContact => self.interpolated_contact(),
             Stage::Contact => self.grid_contact(),

@@ -161,6 +161,9 @@ impl<const D: usize> Mpm<D> {
         let ws = self.water.as_ref().expect("two-phase plan");
         let (setup, wnodes) = (&ws.setup, &ws.grid.nodes);
         let free_field = setup.free_field;
+        if self.num.damping > 0.0 && self.num.damping_on == crate::numerics::DampingOn::Points {
+            self.v_before_g2p.clone_from(&self.store.velocity);
+        }
         let st = &mut self.store;
         let n = st.len();
         self.v_move.resize(n, SVector::zeros());
