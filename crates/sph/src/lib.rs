@@ -11,6 +11,7 @@
 //! | `pass.rs` | the interaction pass: every pair term (continuity, δ-SPH, pressure or stress, artificial viscosity and stress, viscous operator, wall slip and friction, velocity gradient) |
 //! | `stress.rs` | the law loops: EOS-law viscosities, full-stress updates, artificial stress, stress smoothing, wall-pair stresses |
 //! | `pore.rs` | pore pressure of saturated soil: hydrostatic below the still water + the surrounding water's excess |
+//! | `runs.rs` | the runs of busy particles (all but the idle walls) that the per-step loops walk |
 //!
 //! `solver/` is `Sph<D>`; each stage of a step is a method in the file of its part:
 //!
@@ -242,6 +243,7 @@ pub mod kernel;
 pub mod numerics;
 pub mod pass;
 pub mod pore;
+pub(crate) mod runs;
 pub mod solver;
 pub mod stress;
 pub mod walls;

@@ -23,9 +23,11 @@
 //! non-zero: with the harmonic mean a particle with η = 0 feels no viscous force at all).
 
 use crate::kernel::{Kernel, Shape};
+use crate::runs::split_runs;
 use landslide_core::neighbour::{NeighbourList, Periodic};
 use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// What the pass reads of a neighbour, packed in one record so a neighbour costs one
 /// contiguous read (neighbours are mostly adjacent in memory after the sort by cell).
@@ -116,9 +118,11 @@ pub struct PassInput<'a, const D: usize> {
     /// Multiphase form only: artificial viscosity α of the particle's material (empty
     /// otherwise).
     pub alpha: &'a [f64],
-    /// Wall particles out of reach of the moving material, skipped: their list is empty and
-    /// their outputs keep the wall defaults the solver set at the list build (empty: none).
-    pub idle: &'a [bool],
+    /// The particles to compute, as sorted disjoint runs of indices (`solver/runs.rs`): all of
+    /// them in pieces, or all but the wall particles out of reach of the moving material,
+    /// whose list is empty and whose outputs keep the wall defaults the solver set at the list
+    /// build.
+    pub runs: &'a [Range<usize>],
 }
 
 /// Constants of the pass.
@@ -199,18 +203,22 @@ pub fn interact<
     out: &mut [Deriv<D>],
     vgrad: &mut [SMatrix<f64, D, D>],
 ) {
-    out.par_iter_mut()
-        .zip(vgrad.par_iter_mut())
-        .enumerate()
-        .with_min_len(256)
-        .for_each(|(i, (o, l))| {
-            if inp.idle.get(i) == Some(&true) {
-                return;
-            }
-            if inp.pd[i].wall() {
-                *o = wall_particle::<D, S>(i, inp, nl, prm);
-            } else {
-                *o = moving_particle::<D, S, STRESS, GRAD, SLIP, VISC, false>(i, inp, nl, prm, l);
+    let runs = inp.runs;
+    (
+        runs.par_iter(),
+        split_runs(out, runs),
+        split_runs(vgrad, runs),
+    )
+        .into_par_iter()
+        .for_each(|(r, o, l)| {
+            for (k, i) in r.clone().enumerate() {
+                o[k] = if inp.pd[i].wall() {
+                    wall_particle::<D, S>(i, inp, nl, prm)
+                } else {
+                    moving_particle::<D, S, STRESS, GRAD, SLIP, VISC, false>(
+                        i, inp, nl, prm, &mut l[k],
+                    )
+                };
             }
         });
 }
@@ -232,36 +240,39 @@ pub fn interact_multi<
     out: &mut [Deriv<D>],
     vgrad: &mut [SMatrix<f64, D, D>],
 ) {
-    out.par_iter_mut()
-        .zip(vgrad.par_iter_mut())
-        .enumerate()
-        .with_min_len(256)
-        .for_each(|(i, (o, l))| {
-            if inp.idle.get(i) == Some(&true) {
-                return;
-            }
-            if inp.pd[i].wall() {
-                *o = wall_particle::<D, S>(i, inp, nl, prm);
-                return;
-            }
-            let grad = GRAD && inp.needs_grad[i];
-            let visc = inp.eta.get(i).is_some_and(|&e| e > 0.0);
-            *o = match (grad, visc) {
-                (false, false) => {
-                    moving_particle::<D, S, STRESS, false, SLIP, false, true>(i, inp, nl, prm, l)
+    let runs = inp.runs;
+    (
+        runs.par_iter(),
+        split_runs(out, runs),
+        split_runs(vgrad, runs),
+    )
+        .into_par_iter()
+        .for_each(|(r, o, lv)| {
+            for (k, i) in r.clone().enumerate() {
+                let l = &mut lv[k];
+                if inp.pd[i].wall() {
+                    o[k] = wall_particle::<D, S>(i, inp, nl, prm);
+                    continue;
                 }
-                (false, true) => {
-                    moving_particle::<D, S, STRESS, false, SLIP, true, true>(i, inp, nl, prm, l)
+                let grad = GRAD && inp.needs_grad[i];
+                let visc = inp.eta.get(i).is_some_and(|&e| e > 0.0);
+                o[k] = match (grad, visc) {
+                    (false, false) => moving_particle::<D, S, STRESS, false, SLIP, false, true>(
+                        i, inp, nl, prm, l,
+                    ),
+                    (false, true) => {
+                        moving_particle::<D, S, STRESS, false, SLIP, true, true>(i, inp, nl, prm, l)
+                    }
+                    (true, false) => {
+                        moving_particle::<D, S, STRESS, true, SLIP, false, true>(i, inp, nl, prm, l)
+                    }
+                    (true, true) => {
+                        moving_particle::<D, S, STRESS, true, SLIP, true, true>(i, inp, nl, prm, l)
+                    }
+                };
+                if !grad {
+                    *l = SMatrix::zeros();
                 }
-                (true, false) => {
-                    moving_particle::<D, S, STRESS, true, SLIP, false, true>(i, inp, nl, prm, l)
-                }
-                (true, true) => {
-                    moving_particle::<D, S, STRESS, true, SLIP, true, true>(i, inp, nl, prm, l)
-                }
-            };
-            if !grad {
-                *l = SMatrix::zeros();
             }
         });
 }

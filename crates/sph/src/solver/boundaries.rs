@@ -9,6 +9,7 @@ use super::Sph;
 use crate::kernel::Kernel;
 use crate::numerics::{BoundaryModel, SphNumerics};
 use crate::pass::delta;
+use crate::runs::split_runs;
 use crate::stress::wall_pair_stress;
 use crate::walls::{wall_points, WallContact};
 use landslide_core::geometry::Boundary;
@@ -17,6 +18,10 @@ use landslide_core::scene::{ContactSpec, Scene, SceneError};
 use landslide_core::{ParticleStore, Phase};
 use nalgebra::SVector;
 use rayon::prelude::*;
+
+/// What the Adami walk gives a particle: pressure, density, dry, and the no-slip ghost
+/// velocity (zero unless asked for; a moving particle's own velocity).
+pub(super) type WallState<const D: usize> = (f64, f64, bool, SVector<f64, D>);
 
 /// `numerics.sph.periodic`, checked: an axis of the scene and a period of two kernel supports
 /// (so a pair is seen once).
@@ -140,6 +145,11 @@ impl<const D: usize> Sph<D> {
     /// the part of the path in the other layer (up to 670 Pa for sand under water within one
     /// support), which drove a circulation at the side walls of a layered tank at rest
     /// (RMS speed 1e-2 m/s after 1 s at ratio 2.7 with h = 1.2·√2 dp).
+    ///
+    /// When the pass needs velocities (`flags.stress`) the same loop over a wall particle's
+    /// list also gives its no-slip ghost velocity (`ghost_velocities` then leaves the walls
+    /// alone): the two sums share the pairs, the kernel weights and their order, and nothing
+    /// moves between them, so one walk over the list gives both bit for bit.
     pub(super) fn wall_pressure_adami(&mut self) {
         let st = &mut self.store;
         let (mats, kernel, g) = (&self.mats, self.kernel, self.gravity);
@@ -153,13 +163,14 @@ impl<const D: usize> Sph<D> {
             None
         };
         let (phase, material, position) = (&st.phase, &st.material, &st.position);
-        // Moving particles first (walls read them).
-        st.pressure
-            .par_iter_mut()
-            .zip(st.density.par_iter())
-            .enumerate()
-            .with_min_len(1024)
-            .for_each(|(i, (p, &rho))| {
+        // Moving particles first (walls read them); they all lie in the busy runs.
+        let runs = self.lists.runs_now(st.len());
+        let density = &st.density;
+        (runs.par_iter(), split_runs(&mut st.pressure, &runs))
+            .into_par_iter()
+            .flat_map_iter(|(r, p)| r.clone().zip(p.iter_mut()))
+            .for_each(|(i, p)| {
+                let rho = density[i];
                 if phase[i] != Phase::Boundary {
                     let mp = &mats.params[material[i] as usize];
                     *p = mp.pressure(rho, stress.map(|s| &s[i]));
@@ -171,12 +182,17 @@ impl<const D: usize> Sph<D> {
                 }
             });
         let nl = &self.lists.list;
-        let (pres, dens) = (&st.pressure, &st.density);
+        let (pres, dens, velocity) = (&st.pressure, &st.density, &st.velocity);
         // Multiphase: each wall particle's nearest material (`Masks::wall_material`).
         let nearest = self.multi.as_ref().map(|m| &m.masks.wall_material[..]);
-        let wall_state = |i: usize| {
+        // No-slip walls' ghost velocities in the same walk (see above); zero for the others.
+        let ghost = self.flags.stress;
+        let no_slip = &self.cols.full;
+        let wall_state = |i: usize| -> WallState<D> {
             let only = nearest.map(|m| m[i]);
+            let with_v = ghost && no_slip[i] != 0.0;
             let (mut sw, mut sp, mut sg) = (0.0, 0.0, 0.0);
+            let mut sv = SVector::<f64, D>::zeros();
             for &j in nl.of(i) {
                 let j = j as usize;
                 if phase[j] == Phase::Boundary || only.is_some_and(|m| material[j] != m) {
@@ -187,10 +203,15 @@ impl<const D: usize> Sph<D> {
                 sw += w;
                 sp += pres[j] * w;
                 sg += dens[j] * g.dot(&r) * w;
+                if with_v {
+                    sv += velocity[j] * w;
+                }
             }
             if sw == 0.0 {
-                return (0.0, wall.rho0, true);
+                return (0.0, wall.rho0, true, SVector::zeros());
             }
+            // Adami et al. (2012) eqs. 22–23, walls at rest (as `ghost_velocities`).
+            let vg = if with_v { -sv / sw } else { SVector::zeros() };
             let (p_f, p_g) = (sp / sw, sg / sw);
             // Dry: the hydrostatic extrapolation puts this wall particle above the material
             // it sees (p_g < 0) and the total is negative. Such a particle stands where the
@@ -199,16 +220,21 @@ impl<const D: usize> Sph<D> {
             // the surface particles next to a wall down and away from it.
             let dry = p_f + p_g < 0.0 && p_g < 0.0;
             let p = (p_f + p_g).max(0.0);
-            (p, wall.density_at(p), dry)
+            (p, wall.density_at(p), dry, vg)
         };
         let mut walls = std::mem::take(&mut self.work.wall_state);
+        let n = st.len();
+        let vg = &mut self.work.vg;
+        if ghost {
+            vg.resize(n, SVector::zeros());
+        }
         if self.lists.idle_now().is_empty() {
-            (0..st.len())
+            (0..n)
                 .into_par_iter()
                 .with_min_len(1024)
                 .map(|i| {
                     if phase[i] != Phase::Boundary {
-                        (pres[i], dens[i], false)
+                        (pres[i], dens[i], false, velocity[i])
                     } else {
                         wall_state(i)
                     }
@@ -222,7 +248,13 @@ impl<const D: usize> Sph<D> {
             )
                 .into_par_iter()
                 .with_min_len(4096)
-                .for_each(|(p, r, d, w)| (*p, *r, *d) = *w);
+                .for_each(|(p, r, d, w)| (*p, *r, *d) = (w.0, w.1, w.2));
+            if ghost {
+                vg.par_iter_mut()
+                    .zip(walls.par_iter())
+                    .with_min_len(4096)
+                    .for_each(|(v, w)| *v = w.3);
+            }
         } else {
             // Idle walls keep what the first stage after the build gave them (`Neighbours::idle_now`);
             // moving particles keep their pressure, density and dry = false.
@@ -232,9 +264,12 @@ impl<const D: usize> Sph<D> {
                 .map(|&i| wall_state(i as usize))
                 .collect_into_vec(&mut walls);
             let dry = &mut self.work.dry;
-            for (&i, &(p, r, d)) in busy.iter().zip(walls.iter()) {
+            for (&i, &(p, r, d, v)) in busy.iter().zip(walls.iter()) {
                 let i = i as usize;
                 (st.pressure[i], st.density[i], dry[i]) = (p, r, d);
+                if ghost {
+                    vg[i] = v;
+                }
             }
         }
         self.work.wall_state = walls;
@@ -282,24 +317,23 @@ impl<const D: usize> Sph<D> {
         let adami = self.num.boundary == BoundaryModel::Adami;
         let material = &st.material;
         let nearest = self.multi.as_ref().map(|m| &m.masks.wall_material[..]);
-        let idle = self.lists.idle_now();
+        // Idle walls keep the zero ghost velocity of an empty list: the busy runs only.
+        let runs = self.lists.runs_now(n);
         self.work.vg.resize(n, SVector::zeros());
-        self.work
-            .vg
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(1024)
+        (runs.par_iter(), split_runs(&mut self.work.vg, &runs))
+            .into_par_iter()
+            .flat_map_iter(|(r, vg)| r.clone().zip(vg.iter_mut()))
             .for_each(|(i, vg)| {
-                // Idle walls keep the zero ghost velocity of an empty list.
-                if idle.get(i) == Some(&true) {
-                    return;
-                }
                 if phase[i] != Phase::Boundary {
                     *vg = velocity[i];
                     return;
                 }
+                if adami {
+                    // Written by the walk of `wall_pressure_adami` just before (same sums).
+                    return;
+                }
                 *vg = SVector::zeros();
-                if !adami || full[i] == 0.0 {
+                if full[i] == 0.0 {
                     return;
                 }
                 let only = nearest.map(|m| m[i]);

@@ -59,6 +59,7 @@ impl<const D: usize> Sph<D> {
         // No idle walls until the next build: the full loops give every particle its values.
         self.lists.idle.clear();
         self.lists.busy_walls.clear();
+        self.lists.moving.clear();
         self.cols.full = r.f64s("full")?;
         self.cols.normal = vectors(r.f64s("normal")?, "normal")?;
         self.cols.mu = r.f64s("mu")?;

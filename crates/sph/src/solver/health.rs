@@ -10,12 +10,16 @@ impl<const D: usize> Sph<D> {
         let st = &self.store;
         // x·0 is 0 for finite x and NaN for NaN or ±inf, so one vectorisable sum over the
         // columns is NaN exactly when a value is not finite; only then look for the particle.
-        let probe: f64 = st
-            .position
-            .par_chunks(4096)
-            .zip(st.velocity.par_chunks(4096))
-            .zip(st.density.par_chunks(4096))
-            .map(|((x, v), r)| {
+        // Idle walls (`Neighbours::idle_now`) were not touched by the step: the busy runs only.
+        let runs = self.lists.runs(st.len());
+        let probe: f64 = runs
+            .par_iter()
+            .map(|rn| {
+                let (x, v, r) = (
+                    &st.position[rn.clone()],
+                    &st.velocity[rn.clone()],
+                    &st.density[rn.clone()],
+                );
                 let mut acc = 0.0;
                 for k in 0..x.len() {
                     acc += (x[k].sum() + v[k].sum() + r[k]) * 0.0;

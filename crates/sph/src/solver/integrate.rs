@@ -4,6 +4,7 @@
 
 use super::columns::cap;
 use super::Sph;
+use crate::runs::split_runs;
 use nalgebra::{Matrix3, SVector};
 use rayon::prelude::*;
 
@@ -29,9 +30,11 @@ impl<const D: usize> Saved<D> {
 impl<const D: usize> Sph<D> {
     /// Symplectic predictor: half a step with the derivatives of the first pass.
     pub(super) fn predict(&mut self, dt: f64) {
-        let idle = self.lists.idle.as_slice();
         let st = &mut self.store;
         let n = st.len();
+        // Idle walls (`Neighbours::idle_now`): dρ/dt = 0 leaves them as they are, bit for bit,
+        // so the loop walks the runs of the others only (`runs.rs`).
+        let runs = self.lists.runs(n);
         let sv = &mut self.saved;
         sv.x.resize(n, SVector::zeros());
         sv.v.resize(n, SVector::zeros());
@@ -40,27 +43,24 @@ impl<const D: usize> Sph<D> {
         let d = &self.deriv;
         let isw = &self.work.is_wall;
         (
-            st.position.par_iter_mut(),
-            st.velocity.par_iter_mut(),
-            st.density.par_iter_mut(),
-            sv.x.par_iter_mut(),
-            sv.v.par_iter_mut(),
-            sv.rho.par_iter_mut(),
+            runs.par_iter(),
+            split_runs(&mut st.position, &runs),
+            split_runs(&mut st.velocity, &runs),
+            split_runs(&mut st.density, &runs),
+            split_runs(&mut sv.x, &runs),
+            split_runs(&mut sv.v, &runs),
+            split_runs(&mut sv.rho, &runs),
         )
             .into_par_iter()
-            .enumerate()
-            .with_min_len(2048)
-            .for_each(|(i, (x, v, rho, x0, v0, r0))| {
-                // Idle walls (`Neighbours::idle_now`): dρ/dt = 0 leaves them as they are, bit for bit.
-                if idle.get(i) == Some(&true) {
-                    return;
+            .for_each(|(r, x, v, rho, x0, v0, r0)| {
+                for (k, i) in r.clone().enumerate() {
+                    (x0[k], v0[k], r0[k]) = (x[k], v[k], rho[k]);
+                    if !isw[i] {
+                        x[k] += v[k] * hdt;
+                        v[k] += d[i].acc * hdt;
+                    }
+                    rho[k] += d[i].drho * hdt;
                 }
-                (*x0, *v0, *r0) = (*x, *v, *rho);
-                if !isw[i] {
-                    *x += *v * hdt;
-                    *v += d[i].acc * hdt;
-                }
-                *rho += d[i].drho * hdt;
             });
         self.clamp_wall_density();
     }
@@ -68,31 +68,29 @@ impl<const D: usize> Sph<D> {
     /// Symplectic corrector: the whole step from the saved state with the derivatives of the
     /// second pass.
     pub(super) fn correct(&mut self, dt: f64) {
-        let idle = self.lists.idle.as_slice();
         let st = &mut self.store;
+        let runs = self.lists.runs(st.len());
         let d = &self.deriv;
         let isw = &self.work.is_wall;
         let (x0, v0, r0) = (&self.saved.x, &self.saved.v, &self.saved.rho);
         (
-            st.position.par_iter_mut(),
-            st.velocity.par_iter_mut(),
-            st.density.par_iter_mut(),
+            runs.par_iter(),
+            split_runs(&mut st.position, &runs),
+            split_runs(&mut st.velocity, &runs),
+            split_runs(&mut st.density, &runs),
         )
             .into_par_iter()
-            .enumerate()
-            .with_min_len(2048)
-            .for_each(|(i, (x, v, rho))| {
-                if idle.get(i) == Some(&true) {
-                    return;
+            .for_each(|(r, x, v, rho)| {
+                for (k, i) in r.clone().enumerate() {
+                    if !isw[i] {
+                        let vn = v0[i] + d[i].acc * dt;
+                        x[k] = x0[i] + (v0[i] + vn) * (0.5 * dt);
+                        v[k] = vn;
+                    }
+                    // ρ^{n+1} = ρ^n (2 − ε)/(2 + ε), ε = −(dρ/dt)/ρ · dt (DualSPHysics).
+                    let eps = -d[i].drho / rho[k] * dt;
+                    rho[k] = r0[i] * (2.0 - eps) / (2.0 + eps);
                 }
-                if !isw[i] {
-                    let vn = v0[i] + d[i].acc * dt;
-                    *x = x0[i] + (v0[i] + vn) * (0.5 * dt);
-                    *v = vn;
-                }
-                // ρ^{n+1} = ρ^n (2 − ε)/(2 + ε), ε = −(dρ/dt)/ρ · dt (DualSPHysics).
-                let eps = -d[i].drho / *rho * dt;
-                *rho = r0[i] * (2.0 - eps) / (2.0 + eps);
             });
         self.clamp_wall_density();
     }

@@ -14,6 +14,8 @@ impl<const D: usize> Sph<D> {
     /// One interaction pass with step `dt` (friction impulse limit); `grad`: also the
     /// velocity gradient (when a stress term needs it).
     pub(super) fn interact(&mut self, grad: bool, dt: f64) {
+        // Idle walls are skipped (`Neighbours::idle_now`; their outputs are the defaults).
+        let runs = self.lists.runs_now(self.store.len());
         let inp = PassInput {
             pd: &self.work.pd,
             sr2: &self.work.sr2,
@@ -27,7 +29,7 @@ impl<const D: usize> Sph<D> {
             wc: &self.work.wc,
             needs_grad: self.multi.as_ref().map_or(&[], |m| &m.masks.needs_grad[..]),
             alpha: self.multi.as_ref().map_or(&[], |m| &m.masks.alpha[..]),
-            idle: self.lists.idle_now(),
+            runs: &runs,
         };
         let h = self.kernel.h;
         let f = self.flags;
@@ -135,11 +137,19 @@ impl<const D: usize> Sph<D> {
                 &mut self.deriv,
             );
         }
-        let (ma, mv) = self
-            .deriv
+        // Idle walls hold the pass's wall defaults (zero acceleration and μ), which raise
+        // neither maximum: the busy runs only.
+        let runs = self.lists.runs_now(self.store.len());
+        let deriv = &self.deriv;
+        let (ma, mv) = runs
             .par_iter()
-            .with_min_len(4096)
-            .map(|d| (d.acc.norm_squared(), d.visc))
+            .map(|r| {
+                deriv[r.clone()]
+                    .iter()
+                    .fold((0.0, 0.0), |a: (f64, f64), d| {
+                        (a.0.max(d.acc.norm_squared()), a.1.max(d.visc))
+                    })
+            })
             .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
         self.bounds.max_acc = ma.sqrt();
         self.bounds.max_visc = mv;

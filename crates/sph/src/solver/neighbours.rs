@@ -7,10 +7,13 @@ use super::active::{masked_lists, reached, ActiveCount};
 use super::Sph;
 use crate::numerics::Integrator;
 use crate::pass::{delta, Deriv};
+use crate::runs::busy_runs;
 use landslide_core::neighbour::{CellList, NeighbourList};
 use landslide_core::Phase;
 use nalgebra::SVector;
 use rayon::prelude::*;
+use std::borrow::Cow;
+use std::ops::Range;
 
 /// The neighbour lists and what the skin check needs of the last build.
 #[derive(Clone, Debug, Default)]
@@ -35,6 +38,11 @@ pub(super) struct Neighbours<const D: usize> {
     /// Set by a build: the next `Pressure` stage runs over every particle, which gives the
     /// idle walls their values for the whole interval (see `Neighbours::idle_now`).
     pub fresh: bool,
+    /// The moving particles, in index order, for the skin check (wall particles never move);
+    /// refreshed at each build (indices are permuted) and after a restore.
+    pub moving: Vec<u32>,
+    /// The runs of `!idle` (`runs.rs`), made with `idle` (unused while it is empty).
+    pub runs: Vec<Range<usize>>,
 }
 
 impl<const D: usize> Neighbours<D> {
@@ -52,6 +60,26 @@ impl<const D: usize> Neighbours<D> {
             &self.idle
         }
     }
+
+    /// The runs of particles of `n` that are not `idle_now()` (the whole store in pieces when
+    /// none is).
+    pub fn runs_now(&self, n: usize) -> Cow<'_, [Range<usize>]> {
+        if self.fresh {
+            Cow::Owned(busy_runs(&[], n))
+        } else {
+            self.runs(n)
+        }
+    }
+
+    /// The runs of particles of `n` that are not `idle` (the integrators, which come after
+    /// the first `Pressure` stage of a build's step).
+    pub fn runs(&self, n: usize) -> Cow<'_, [Range<usize>]> {
+        if self.idle.is_empty() {
+            Cow::Owned(busy_runs(&[], n))
+        } else {
+            Cow::Borrowed(&self.runs)
+        }
+    }
 }
 
 impl<const D: usize> Sph<D> {
@@ -64,13 +92,25 @@ impl<const D: usize> Sph<D> {
         let st = &self.store;
         if skin > 0.0 && self.lists.x_built.len() == st.len() {
             let periodic = self.periodic;
-            let (d2, v2) = st
-                .position
+            if self.lists.moving.is_empty() {
+                // A restored run: the store's order is the checkpoint's.
+                self.lists.moving = moving_indices(&st.phase);
+            }
+            // The moving particles only: a wall particle keeps its position (Δx = 0) and its
+            // zero velocity, so it never raises either maximum.
+            let (x, x_built, v) = (&st.position, &self.lists.x_built, &st.velocity);
+            let (d2, v2) = self
+                .lists
+                .moving
                 .par_iter()
-                .zip(self.lists.x_built.par_iter())
-                .zip(st.velocity.par_iter())
-                .with_min_len(4096)
-                .map(|((x, x0), v)| (delta(&periodic, x, x0).norm_squared(), v.norm_squared()))
+                .with_min_len(1024)
+                .map(|&i| {
+                    let i = i as usize;
+                    (
+                        delta(&periodic, &x[i], &x_built[i]).norm_squared(),
+                        v[i].norm_squared(),
+                    )
+                })
                 .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
             let coming = v2.sqrt() * dt + 0.5 * self.bounds.max_acc * dt * dt;
             if 2.0 * (d2.sqrt() + coming) < skin {
@@ -111,6 +151,7 @@ impl<const D: usize> Sph<D> {
                         .filter(|&i| phase[i] == Phase::Boundary && mask[i])
                         .map(|i| i as u32),
                 );
+                lists.runs = busy_runs(&lists.idle, phase.len());
                 // The pass skips idle walls: their outputs are what the pass gives a wall
                 // without neighbours (indices were permuted, so the old entries are another's).
                 let idle = &lists.idle;
@@ -160,6 +201,15 @@ impl<const D: usize> Sph<D> {
                 .retain(|i, j| phase[i] != Phase::Boundary || phase[j] != Phase::Boundary);
         }
         lists.x_built.clone_from(&self.store.position);
+        lists.moving = moving_indices(phase);
         lists.builds += 1;
     }
+}
+
+/// Indices of the moving (non-wall) particles, in order.
+fn moving_indices(phase: &[Phase]) -> Vec<u32> {
+    (0..phase.len())
+        .filter(|&i| phase[i] != Phase::Boundary)
+        .map(|i| i as u32)
+        .collect()
 }

@@ -12,6 +12,7 @@ use super::columns::cap;
 use super::Sph;
 use crate::numerics::BoundaryModel;
 use crate::pass::{Pd, WATER_BIT};
+use crate::runs::split_runs;
 use landslide_core::Phase;
 use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
@@ -34,8 +35,9 @@ pub(super) struct Work<const D: usize> {
     /// Adami walls beyond the material's free surface (no pressure force; see
     /// `wall_pressure_adami`).
     pub dry: Vec<bool>,
-    /// (p, ρ, dry) of every particle from the Adami extrapolation (reused buffer).
-    pub wall_state: Vec<(f64, f64, bool)>,
+    /// (p, ρ, dry, ghost velocity) of every particle from the Adami extrapolation (reused
+    /// buffer).
+    pub wall_state: Vec<super::boundaries::WallState<D>>,
     /// Artificial stress R/ρ² of full-stress laws (`flags.art` only).
     pub art: Vec<SMatrix<f64, D, D>>,
     /// Multiphase: total stress of full-stress particles (σ′ − p_w I when saturated), the
@@ -104,22 +106,28 @@ impl<const D: usize> Sph<D> {
         let (phase, material, density, mass) = (&st.phase, &st.material, &st.density, &st.mass);
         let (position, velocity) = (&st.position, &st.velocity);
         let (full, dry) = (&self.cols.full, &w.dry);
-        // Idle walls keep the inputs the first stage after the build gave them (`Neighbours::idle_now`).
-        let idle = self.lists.idle_now();
+        // Idle walls keep the inputs the first stage after the build gave them
+        // (`Neighbours::idle_now`): the busy runs only (`runs.rs`).
+        let runs = self.lists.runs_now(n);
         (
-            st.pressure.par_iter_mut(),
-            st.volume.par_iter_mut(),
-            w.pd.par_iter_mut(),
-            w.is_wall.par_iter_mut(),
-            w.khyd.par_iter_mut(),
+            runs.par_iter(),
+            split_runs(&mut st.pressure, &runs),
+            split_runs(&mut st.volume, &runs),
+            split_runs(&mut w.pd, &runs),
+            split_runs(&mut w.is_wall, &runs),
+            split_runs(&mut w.khyd, &runs),
         )
             .into_par_iter()
-            .enumerate()
-            .with_min_len(1024)
-            .for_each(|(i, (p, vol, pd, isw, kh))| {
-                if idle.get(i) == Some(&true) {
-                    return;
-                }
+            .flat_map_iter(|(r, p, vol, pd, isw, kh)| {
+                r.clone().zip(
+                    p.iter_mut()
+                        .zip(vol.iter_mut())
+                        .zip(pd.iter_mut())
+                        .zip(isw.iter_mut())
+                        .zip(kh.iter_mut()),
+                )
+            })
+            .for_each(|(i, ((((p, vol), pd), isw), kh))| {
                 let wall = phase[i] == Phase::Boundary;
                 let mp = mats.of(phase, material, i);
                 let rho = density[i];
