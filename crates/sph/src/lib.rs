@@ -151,9 +151,14 @@
 //! particle within R of the material; the skin is the margin for the motion until the next
 //! build, when the set is refreshed. Lists are built for the moving and the active particles
 //! only; with the symplectic scheme the per-step loops (Adami pressure, pass inputs, ghost
-//! velocities, the pass, predictor and corrector) skip the idle walls after the first
-//! `Pressure` stage of each build's step. Exact: an idle wall particle has no moving particle
-//! within R, so its list (wall–wall pairs are never kept) is empty and it is in no moving
+//! velocities, the pass, predictor and corrector, the non-finite check and the time-step
+//! maxima) skip the idle walls after the first `Pressure` stage of each build's step: they
+//! walk the runs of consecutive busy particles (`runs.rs`; particles are sorted by cell, so
+//! the material and the walls in reach of it lie in runs between the idle walls), so an idle
+//! wall costs nothing per step, not even a test of its flag. The skin check looks at the
+//! moving particles only (walls never move), and one walk over a wall particle's list gives
+//! both its Adami pressure and its no-slip ghost velocity (same pairs, weights and order).
+//! Exact: an idle wall particle has no moving particle within R, so its list (wall–wall pairs are never kept) is empty and it is in no moving
 //! particle's list; every list keeps its order and an idle wall keeps the values an empty list
 //! gives it (p = 0, ρ = ρ0, dry; zero ghost velocity; the pass's wall defaults). Run folders are
 //! the same byte for byte with the switch off (`tests/active_walls.rs`, 8 scenes in 2D and 3D,

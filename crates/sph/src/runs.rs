@@ -3,7 +3,7 @@
 //! nothing per step, not even a test of its flag.
 //!
 //! Particles are sorted by cell, so the moving material and the walls in reach of it sit in
-//! a few hundred runs, the idle walls between them. A run longer than `CHUNK` is cut into
+//! runs with the idle walls between them. A run longer than `CHUNK` is cut into
 //! pieces of `CHUNK` (the pieces are the parallel tasks); without idle walls the runs are
 //! the whole store cut into pieces, i.e. the loops see every particle as before. Each loop
 //! does for a particle of a run exactly what it did for it before, so results do not move.
