@@ -17,6 +17,7 @@
 //! validate      scene text → SceneFile → a checked Scene<D>, one file per section
 //! cost          what a run will cost (memory, steps, output) against the machine's limits
 //! seed          the particles of a Scene<D> on the global lattice: bodies, then water
+//! nonlocal      the non-local plastic strain of softening laws with an internal length
 //! test_support  hand-built scenes for the unit tests (test builds only)
 //! scene         Scene<D>, the validated scene every method runs; SceneError
 //! shapes        the lattice points of a body's shape
@@ -42,6 +43,7 @@ pub mod driver;
 pub mod geometry;
 pub mod health;
 pub mod neighbour;
+pub mod nonlocal;
 pub mod output;
 pub mod overburden;
 pub mod phase;

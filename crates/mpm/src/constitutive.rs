@@ -66,6 +66,7 @@ impl<const D: usize> Mpm<D> {
     /// so no per-point L is stored.
     #[inline(never)]
     pub(crate) fn constitutive(&mut self, dt: f64) {
+        self.nonlocal_strain();
         if self.smoothing.any {
             self.smoothed_pressure(dt);
         }

@@ -141,6 +141,7 @@ pub mod grid;
 mod grid_update;
 mod health;
 pub mod materials;
+mod nonlocal;
 pub mod numerics;
 mod p2g;
 pub mod periodic;

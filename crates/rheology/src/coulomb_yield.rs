@@ -87,20 +87,20 @@ impl<const D: usize> Rheology<D> for CoulombYield {
         None
     }
     fn state_len(&self) -> usize {
-        usize::from(self.softening.is_some())
+        self.softening.map_or(0, |s| s.state_len())
     }
     #[inline]
     fn update(&self, input: &StressInput<D>, state: &mut [f64]) -> StressOutput {
         viscous_update(input, |d| {
             let g = shear_rate(d);
-            let xi = if self.softening.is_some() {
-                state[0]
-            } else {
-                0.0
+            // ξ (or, with an internal length, the method's non-local ξ* in state[1]).
+            let xi = match &self.softening {
+                Some(s) => s.strength_strain(state),
+                None => 0.0,
             };
             let tau_y = self.yield_stress(input.pressure, xi, g);
             if self.softening.is_some() {
-                state[0] = xi + g * input.dt;
+                state[0] += g * input.dt;
             }
             (self.viscosity + yield_viscosity(tau_y, self.regularisation, g))
                 .min(self.max_viscosity)

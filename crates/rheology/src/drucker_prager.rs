@@ -184,7 +184,7 @@ impl<const D: usize> Rheology<D> for DruckerPrager {
             // Apex c cotφ = ξc/η (η > 0 here).
             Matrix3::identity() * (xi_c * c / eta)
         };
-        params.add_plastic_strain(state, xi, || {
+        params.add_plastic_strain(state, || {
             let dev = deviator(&(trial - new));
             // √(2 e:e) with e = dev(Δσ)/(2G): |dev Δσ| / (√2 G).
             dev.norm() / (std::f64::consts::SQRT_2 * m.shear)

@@ -14,7 +14,7 @@ use crate::check;
 use crate::elastic::{validate_elastic, Moduli};
 use crate::kinematics::shear_rate;
 use crate::law::LawError;
-use crate::softening::{self, strength, RateEffect, Softening, Strength};
+use crate::softening::{self, strength, RateEffect, Softening, Strength, LOCAL_STRAIN};
 use nalgebra::Matrix3;
 
 /// The shared parameters of one elastoplastic law, borrowed from it.
@@ -62,21 +62,22 @@ impl Frictional<'_> {
         Moduli::from_young_poisson(self.young_modulus, self.poisson_ratio)
     }
 
-    /// Per-point state: the accumulated plastic shear strain when the law softens, else none.
+    /// Per-point state: the accumulated plastic shear strain when the law softens (and the
+    /// strength strain ξ* with an internal length: [`crate::softening`]), else none.
     #[inline]
     pub fn state_len(&self) -> usize {
-        usize::from(self.softening.is_some())
+        self.softening.map_or(0, Softening::state_len)
     }
 
     /// What the strength of this step depends on: the plastic strain `ξ` at the start of the
-    /// step (`state[0]`, 0 without softening) and the shear rate `|γ̇|` of the strain-rate
-    /// tensor `d` (0 without a rate effect, so the rate is only computed when it is used).
+    /// step (`state[0]`, or the method's over-non-local ξ* in `state[1]` with an internal
+    /// length; 0 without softening) and the shear rate `|γ̇|` of the strain-rate tensor `d`
+    /// (0 without a rate effect, so the rate is only computed when it is used).
     #[inline]
     pub fn step_start(&self, state: &[f64], d: &Matrix3<f64>) -> (f64, f64) {
-        let xi = if self.softening.is_some() {
-            state[0]
-        } else {
-            0.0
+        let xi = match self.softening {
+            Some(s) => s.strength_strain(state),
+            None => 0.0,
         };
         let g = if self.rate_effect.is_some() {
             shear_rate(d)
@@ -100,11 +101,12 @@ impl Frictional<'_> {
     }
 
     /// After a plastic return: `state[0] = ξ + Δξ` when the law softens (`increment` is only
-    /// evaluated then).
+    /// evaluated then). The local strain always accumulates the local increment, also when
+    /// the strength was read at the non-local ξ* (`state[1]`, left to the method).
     #[inline]
-    pub fn add_plastic_strain(&self, state: &mut [f64], xi: f64, increment: impl FnOnce() -> f64) {
+    pub fn add_plastic_strain(&self, state: &mut [f64], increment: impl FnOnce() -> f64) {
         if self.softening.is_some() {
-            state[0] = xi + increment();
+            state[LOCAL_STRAIN] += increment();
         }
     }
 }

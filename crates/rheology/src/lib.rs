@@ -160,4 +160,4 @@ pub use law::{LawError, Parameters, PressureSource, Rheology, StressInput, Stres
 pub use mohr_coulomb::MohrCoulomb;
 pub use newtonian::Newtonian;
 pub use registry::Law;
-pub use softening::{RateEffect, Softening};
+pub use softening::{Nonlocal, RateEffect, Softening};

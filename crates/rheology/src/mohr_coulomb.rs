@@ -612,7 +612,7 @@ impl<const D: usize> Rheology<D> for MohrCoulomb {
             }
             Some(p) => {
                 let new = return_map(p.values, &surf, &moduli);
-                params.add_plastic_strain(state, xi, || {
+                params.add_plastic_strain(state, || {
                     let corr = [
                         p.values[0] - new[0],
                         p.values[1] - new[1],

@@ -1,6 +1,7 @@
 //! The one list of laws that scene files name. Adding a law = one file + one line here.
 
 use crate::law::{LawError, Parameters, PressureSource, Rheology, StressInput, StressOutput};
+use crate::softening::{Nonlocal, Softening};
 use serde::{Deserialize, Serialize};
 
 /// Declares the `Law` enum (serde tag `"law"`, each variant renamed to its scene name) and
@@ -88,6 +89,19 @@ impl Law {
     /// Number of per-point state values (same in 2D and 3D); 0 means no plastic-state column.
     pub fn state_len(&self) -> usize {
         Rheology::<3>::state_len(self)
+    }
+
+    /// The non-local regularisation of the law's softening (`softening.internal_length`),
+    /// if any: the method then fills `state[1]` with ξ* before each stress update
+    /// ([`crate::softening`]).
+    pub fn nonlocal(&self) -> Option<Nonlocal> {
+        let softening = match self {
+            Law::CoulombYield(l) => l.softening.as_ref(),
+            Law::MohrCoulomb(l) => l.softening.as_ref(),
+            Law::DruckerPrager(l) => l.softening.as_ref(),
+            Law::Newtonian(_) | Law::Bingham(_) | Law::HerschelBulkley(_) => None,
+        };
+        softening.and_then(Softening::nonlocal)
     }
 
     /// Whether the law has a yield stress (a yield branch in the method is needed).

@@ -21,6 +21,28 @@
 //! Softening is explicit: a step uses the strength at the strain of the start of the
 //! step, then adds its plastic increment. With the small explicit time steps of SPH and
 //! MPM the lag is one step and it keeps every return map exact and non-iterative.
+//!
+//! **Internal length** (optional `internal_length` ℓ, m). Local softening has no length
+//! scale: the plastic strain localises into a band one particle or cell wide and the
+//! softened volume, hence the runout, changes with the resolution (Bažant & Jirásek 2002,
+//! J. Eng. Mech. 128(11), §2). With ℓ set the strength is read at the *over-non-local*
+//! strain (Vermeer & Brinkgreve 1994; Brinkgreve 1994 thesis; Galavi & Schweiger 2010,
+//! Int. J. Geomech. 10(1))
+//!
+//! ```text
+//! ξ*  = max(0, (1 − m) ξ + m ξ̄),      ξ̄(x) = Σ_j w(|x − x_j|) V_j ξ_j / Σ_j w(|x − x_j|) V_j
+//! w(r) = (1 − r²/ℓ²)²  for r < ℓ, else 0          (Bažant & Jirásek 2002, eq. 9: bell function,
+//!                                                  interaction radius R = ℓ)
+//! ```
+//!
+//! with `m = nonlocal_factor` (default 2; `m = 1` is the plain non-local average, which
+//! delays but does not stop localisation in softening plasticity: Jirásek & Rolshoven 2003,
+//! Int. J. Eng. Sci. 41; Galavi & Schweiger 2010 use m = 2). The bell of radius ℓ has the
+//! second moment of the Gaussian `exp(−(r/ℓ_G)²)` with `ℓ_G = ℓ/2`. `state[0]` keeps
+//! accumulating the *local* increments; `state[1]` holds ξ*, filled by the method before
+//! each stress update (it knows the neighbours: `landslide_core::nonlocal`), so the law
+//! stays a pure function of one point. Without `internal_length` the law carries one state
+//! entry and reads ξ = `state[0]`, as before.
 
 use crate::check;
 use crate::law::LawError;
@@ -37,6 +59,51 @@ pub struct Softening {
     /// Residual friction angle (degrees); when absent the friction angle does not soften.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub residual_friction_angle: Option<f64>,
+    /// Internal length ℓ (m, > 0): interaction radius of the non-local average of ξ; when
+    /// absent softening is local (module docs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub internal_length: Option<f64>,
+    /// Over-non-local factor m (≥ 1, default 2) in `ξ* = (1 − m) ξ + m ξ̄`; only with
+    /// `internal_length`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nonlocal_factor: Option<f64>,
+}
+
+/// The non-local regularisation of a softening law: what the method needs to fill the
+/// strength strain `state[1]` (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Nonlocal {
+    /// Interaction radius ℓ of the bell weight (m).
+    pub length: f64,
+    /// Over-non-local factor m.
+    pub factor: f64,
+}
+
+/// Default over-non-local factor m (Vermeer & Brinkgreve 1994; Galavi & Schweiger 2010).
+pub const DEFAULT_NONLOCAL_FACTOR: f64 = 2.0;
+
+/// Index of the local accumulated plastic shear strain ξ in a softening law's state.
+pub const LOCAL_STRAIN: usize = 0;
+/// Index of the strain the strength is read at, ξ*, when the law has an internal length.
+pub const STRENGTH_STRAIN: usize = 1;
+
+impl Nonlocal {
+    /// Bell weight `(1 − r²/ℓ²)²` for `r² < ℓ²`, else 0 (Bažant & Jirásek 2002, eq. 9).
+    #[inline]
+    pub fn weight(&self, r2: f64) -> f64 {
+        let q = 1.0 - r2 / (self.length * self.length);
+        if q > 0.0 {
+            q * q
+        } else {
+            0.0
+        }
+    }
+
+    /// `ξ* = max(0, (1 − m) ξ + m ξ̄)` from the local strain and its non-local average.
+    #[inline]
+    pub fn strength_strain(&self, local: f64, average: f64) -> f64 {
+        ((1.0 - self.factor) * local + self.factor * average).max(0.0)
+    }
 }
 
 /// Strain-rate factor `1 + η log10(max(|γ̇|, γ̇_ref)/γ̇_ref)` on the cohesion.
@@ -50,6 +117,35 @@ pub struct RateEffect {
 }
 
 impl Softening {
+    /// The non-local regularisation, if `internal_length` is set.
+    #[inline]
+    pub fn nonlocal(&self) -> Option<Nonlocal> {
+        self.internal_length.map(|length| Nonlocal {
+            length,
+            factor: self.nonlocal_factor.unwrap_or(DEFAULT_NONLOCAL_FACTOR),
+        })
+    }
+
+    /// Per-point state: ξ, and ξ* with an internal length.
+    #[inline]
+    pub fn state_len(&self) -> usize {
+        if self.internal_length.is_some() {
+            2
+        } else {
+            1
+        }
+    }
+
+    /// The strain the strength is read at: ξ* (`state[1]`) with an internal length, else ξ.
+    #[inline]
+    pub fn strength_strain(&self, state: &[f64]) -> f64 {
+        if self.internal_length.is_some() {
+            state[STRENGTH_STRAIN]
+        } else {
+            state[LOCAL_STRAIN]
+        }
+    }
+
     /// Fraction of the peak-to-residual gap that remains at strain `xi`: `exp(−3 ξ/ξ95)`.
     #[inline]
     pub fn remaining(&self, xi: f64) -> f64 {
@@ -90,6 +186,24 @@ impl Softening {
                 friction_angle,
                 "friction_angle",
             )?;
+        }
+        if let Some(l) = self.internal_length {
+            check::positive("softening.internal_length", l)?;
+        }
+        if let Some(m) = self.nonlocal_factor {
+            check::finite("softening.nonlocal_factor", m)?;
+            if self.internal_length.is_none() {
+                return Err(LawError {
+                    field: "softening.nonlocal_factor",
+                    message: "needs softening.internal_length (the averaging radius)".into(),
+                });
+            }
+            if m < 1.0 {
+                return Err(LawError {
+                    field: "softening.nonlocal_factor",
+                    message: format!("must be ≥ 1 (1 = plain non-local average), got {m}"),
+                });
+            }
         }
         Ok(())
     }
@@ -169,6 +283,8 @@ mod tests {
             sensitivity: 40.0,
             strain_95: 0.2,
             residual_friction_angle: Some(20.0),
+            internal_length: None,
+            nonlocal_factor: None,
         };
         // Peak at ξ = 0.
         assert_eq!(s.cohesion(15e3, 0.0), 15e3);

@@ -395,6 +395,8 @@ fn mc_softening_reaches_residual_cohesion() {
         sensitivity: 40.0,
         strain_95: 0.05,
         residual_friction_angle: None,
+        internal_length: None,
+        nonlocal_factor: None,
     });
     assert_eq!(Rheology::<2>::state_len(&law), 1);
     let mut s = Matrix3::identity() * -1e5;

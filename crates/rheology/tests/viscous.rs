@@ -186,6 +186,8 @@ fn coulomb_yield_softening_reaches_residual() {
         sensitivity: 40.0,
         strain_95: 0.1,
         residual_friction_angle: None,
+        internal_length: None,
+        nonlocal_factor: None,
     }));
     assert_eq!(Rheology::<2>::state_len(&law), 1);
     let mut state = [0.0];

@@ -85,6 +85,7 @@ impl<const D: usize> CellMeans<D> {
 impl<const D: usize> Mpm<D> {
     #[inline(never)]
     pub(crate) fn constitutive_two_phase(&mut self, dt: f64) {
+        self.nonlocal_strain();
         let models = &self.models;
         let (inv, grid, stencils) = (self.inv_dx, &self.grid, &self.stencils);
         let layout = &grid.layout;

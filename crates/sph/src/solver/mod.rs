@@ -14,6 +14,7 @@ mod interact;
 mod materials;
 mod multiphase;
 mod neighbours;
+mod nonlocal;
 mod plan;
 mod pressure;
 mod report;
@@ -279,6 +280,7 @@ impl<const D: usize> Solver<D> for Sph<D> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(StepError::Other(format!("invalid time step {dt}")));
         }
+        self.nonlocal_strain();
         for k in 0..self.plan.stages.len() {
             let t0 = std::time::Instant::now();
             match self.plan.stages[k] {
