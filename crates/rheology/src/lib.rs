@@ -58,6 +58,12 @@
 //! (paper 002 `η = 0.0167`) are available to `coulomb_yield`, `mohr_coulomb` and
 //! `drucker_prager`. A law carries state (one f64: accumulated plastic shear strain
 //! `ξ = Σ √(2 Δe_p:Δe_p)`) only when it softens, so a scene without softening allocates none.
+//! With `softening.internal_length` ℓ the softening is regularised: the strength is read at the
+//! over-non-local strain `ξ* = max(0, (1 − m) ξ + m ξ̄)` (m = `nonlocal_factor`, default 2;
+//! Vermeer & Brinkgreve 1994, Galavi & Schweiger 2010), ξ̄ the average of ξ with the bell weight
+//! `(1 − r²/ℓ²)²` (Bažant & Jirásek 2002), kept by the method in `state[1]`
+//! (`landslide_core::nonlocal`; [`Law::nonlocal`] tells the method), while `state[0]` keeps the
+//! local ξ.
 //! Equations of state for the methods: [`Eos`] (Tait, paper 000 eq. 3, γ = 7; linear).
 //!
 //! # Adding a law: one file and one line
