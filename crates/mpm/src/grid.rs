@@ -5,7 +5,9 @@
 //! Memory order: axis 0 is the slowest index, so a slab of axis-0 rows is one contiguous
 //! slice. The particle-to-grid scatter writes slabs of rows in two colours (`transfer.rs`).
 
+use crate::parallel::NODES_PER_TASK;
 use nalgebra::SVector;
+use rayon::prelude::*;
 
 /// Rows of axis 0 per scatter slab. Must be ≥ 2 (a stencil spans 3 rows).
 pub const SLAB_ROWS: usize = 4;
@@ -102,6 +104,19 @@ impl<const D: usize> Grid<D> {
         }
         self.nodes.clear();
         self.nodes.resize(s, Node::default());
+    }
+
+    /// Apply `f` to every node that holds mass, in parallel pieces of at least
+    /// [`NODES_PER_TASK`] nodes (each node on its own, so the split never changes a result).
+    pub fn for_each_node_with_mass(&mut self, f: impl Fn(&mut Node<D>) + Sync + Send) {
+        self.nodes
+            .par_iter_mut()
+            .with_min_len(NODES_PER_TASK)
+            .for_each(|n| {
+                if n.mass > 0.0 {
+                    f(n);
+                }
+            });
     }
 
     /// Number of nodes that received mass (the active grid).

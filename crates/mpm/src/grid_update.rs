@@ -34,27 +34,13 @@ impl<const D: usize> Mpm<D> {
     pub(crate) fn nodal_damping(&mut self) {
         let alpha = self.num.damping;
         self.grid
-            .nodes
-            .par_iter_mut()
-            .with_min_len(NODES_PER_TASK)
-            .for_each(|n| {
-                if n.mass > 0.0 {
-                    cundall(alpha, &mut n.force, &n.velocity_old);
-                }
-            });
+            .for_each_node_with_mass(|n| cundall(alpha, &mut n.force, &n.velocity_old));
     }
 
     #[inline(never)]
     pub(crate) fn integrate(&mut self, dt: f64) {
         self.grid
-            .nodes
-            .par_iter_mut()
-            .with_min_len(NODES_PER_TASK)
-            .for_each(|n| {
-                if n.mass > 0.0 {
-                    n.velocity = n.velocity_old + n.force * (dt / n.mass);
-                }
-            });
+            .for_each_node_with_mass(|n| n.velocity = n.velocity_old + n.force * (dt / n.mass));
     }
 
     /// Contact on the interpolated velocities p/m, before the forces (the first of the two

@@ -104,14 +104,7 @@ impl<const D: usize> Mpm<D> {
             );
         }
         self.grid
-            .nodes
-            .par_iter_mut()
-            .with_min_len(NODES_PER_TASK)
-            .for_each(|n| {
-                if n.mass > 0.0 {
-                    n.velocity = n.momentum / n.mass;
-                }
-            });
+            .for_each_node_with_mass(|n| n.velocity = n.momentum / n.mass);
     }
 }
 
