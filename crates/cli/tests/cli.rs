@@ -262,3 +262,86 @@ fn both_numerics_blocks_are_validated_whatever_the_method() {
     let o = landslide(&["run", "m.json", "--method", "sph"], &d);
     assert_one_line_error(&o, &["m.json", "numerics.mpm.cell_sise", "unknown field"]);
 }
+
+/// A 0.2 m soil block on a floor with the given rheology and `numerics` (for the refusals of
+/// laws a method cannot run as given).
+fn soil_scene(rheology: &str, numerics: &str) -> String {
+    format!(
+        r#"{{
+  "name": "soil", "dimension": 2, "gravity": [0.0, -9.81], "dp": 0.02,
+  "domain": {{ "min": [-0.1, -0.1], "max": [0.7, 0.6] }},
+  "materials": {{ "clay": {{ "density": 1800.0, "rheology": {rheology} }} }},
+  "bodies": [ {{ "shape": {{ "box": {{ "min": [0.0, 0.0], "max": [0.2, 0.2] }} }}, "material": "clay", "phase": "soil" }} ],
+  "boundaries": [ {{ "geometry": {{ "polyline": {{ "points": [[-0.1, 0.0], [0.7, 0.0]] }} }}, "contact": "no_slip" }} ],
+  "end_time": 0.01, "output": {{ "interval": 0.01 }}, "rest": {{ "enabled": false }},
+  "numerics": {numerics}
+}}"#
+    )
+}
+
+#[test]
+fn softening_a_method_cannot_run_as_given_is_one_line_exit_2() {
+    let d = tmp("softening-refusals");
+    let mc = |extra: &str| {
+        format!(
+            r#"{{ "law": "mohr_coulomb", "young_modulus": 1e6, "poisson_ratio": 0.3, "cohesion": 5000.0,
+                 "friction_angle": 0.0, "softening": {{ "sensitivity": 4.0, "strain_95": 1.0{extra} }} }}"#
+        )
+    };
+    // SPH runs rate laws without per-particle state: a softening coulomb_yield is refused
+    // there (it indexed a state it was never given), and runs through MPM.
+    let cy = r#"{ "law": "coulomb_yield", "cohesion": 100.0, "friction_angle": 20.0, "viscosity": 1.0, "regularisation": 100.0, "max_viscosity": 1e4,
+                 "softening": { "sensitivity": 4.0, "strain_95": 1.0 } }"#;
+    std::fs::write(d.join("cy.json"), soil_scene(cy, "{}")).unwrap();
+    let o = landslide(
+        &["run", "cy.json", "--method", "sph", "--out", "cy-sph"],
+        &d,
+    );
+    assert_one_line_error(
+        &o,
+        &[
+            "cy.json",
+            "materials.clay.rheology.softening",
+            "not supported by SPH",
+        ],
+    );
+    let o = landslide(
+        &["run", "cy.json", "--method", "mpm", "--out", "cy-mpm"],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // An internal length below dp averages nothing; with a periodic direction the average
+    // would not wrap. Both methods refuse both.
+    std::fs::write(
+        d.join("short.json"),
+        soil_scene(&mc(r#", "internal_length": 0.01"#), "{}"),
+    )
+    .unwrap();
+    let periodic = r#"{ "sph": { "periodic": { "axis": 0, "min": -0.1, "max": 0.7 } },
+                        "mpm": { "periodic": { "axis": 0, "min": -0.1, "max": 0.7 } } }"#;
+    std::fs::write(
+        d.join("wrap.json"),
+        soil_scene(&mc(r#", "internal_length": 0.08"#), periodic),
+    )
+    .unwrap();
+    for method in ["sph", "mpm"] {
+        let o = landslide(&["run", "short.json", "--method", method], &d);
+        assert_one_line_error(
+            &o,
+            &[
+                "short.json",
+                "materials.clay.rheology.softening.internal_length",
+                "at least dp = 0.02",
+            ],
+        );
+        let o = landslide(&["run", "wrap.json", "--method", method], &d);
+        assert_one_line_error(
+            &o,
+            &[
+                "wrap.json",
+                "materials.clay.rheology.softening.internal_length",
+                &format!("numerics.{method}.periodic"),
+            ],
+        );
+    }
+}

@@ -21,7 +21,8 @@
 //! list's fixed order, so the result does not depend on the thread count.
 
 use crate::neighbour::CellList;
-use crate::store::{ParticleStore, Phase};
+use crate::scene::{Scene, SceneError};
+use crate::store::ParticleStore;
 use landslide_rheology::softening::{LOCAL_STRAIN, STRENGTH_STRAIN};
 use landslide_rheology::Nonlocal;
 use nalgebra::SVector;
@@ -79,9 +80,43 @@ pub fn per_material(
     v.iter().any(Option::is_some).then_some(v)
 }
 
+/// What a method checks before it runs a scene whose laws have an internal length: the
+/// average does not wrap a periodic direction (`periodic`: the method has one, named by
+/// `periodic_path`), and ℓ is at least dp (below it a point averages only itself and the
+/// regularisation silently does nothing, e.g. a length given in the wrong unit).
+pub fn check_scene<const D: usize>(
+    scene: &Scene<D>,
+    periodic_path: Option<&str>,
+) -> Result<(), SceneError> {
+    for m in &scene.materials {
+        let Some(nl) = m.law.nonlocal() else {
+            continue;
+        };
+        let path = format!("materials.{}.rheology.softening.internal_length", m.name);
+        if let Some(p) = periodic_path {
+            return Err(SceneError::new(
+                &scene.file_label,
+                path,
+                format!("not available with a periodic direction ({p}): the average does not wrap"),
+            ));
+        }
+        if nl.length < scene.dp {
+            return Err(SceneError::new(
+                &scene.file_label,
+                path,
+                format!(
+                    "expected at least dp = {} m, got {} m (each point would average only itself)",
+                    scene.dp, nl.length
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// For every material with an internal length: `state[1] = ξ*` of each of its soil points
-/// (phase [`Phase::Soil`]; SPH wall particles are left alone) from the local strains
-/// `state[0]` of its points, at the store's current positions and volumes.
+/// (soil or water phase, whatever the body declares; SPH wall particles are left alone) from
+/// the local strains `state[0]` of its points, at the store's current positions and volumes.
 pub fn fill_strength_strain<const D: usize>(
     store: &mut ParticleStore<D>,
     per_material: &[Option<Nonlocal>],
@@ -98,7 +133,7 @@ pub fn fill_strength_strain<const D: usize>(
             continue;
         };
         let points: Vec<usize> = (0..store.position.len())
-            .filter(|&i| store.material[i] as usize == m && store.phase[i] == Phase::Soil)
+            .filter(|&i| store.material[i] as usize == m && store.phase[i].is_fluid_or_soil())
             .collect();
         let positions: Vec<SVector<f64, D>> = points.iter().map(|&i| store.position[i]).collect();
         let volumes: Vec<f64> = points.iter().map(|&i| store.volume[i]).collect();
@@ -116,6 +151,7 @@ pub fn fill_strength_strain<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::store::Phase;
 
     /// Points of a regular lattice of spacing `dp`, `n` per side, with volume dp^D.
     fn lattice<const D: usize>(n: usize, dp: f64) -> Vec<SVector<f64, D>> {

@@ -91,7 +91,10 @@ impl<const D: usize> Mpm<D> {
     /// Local damping (Cundall 1987) of each point's acceleration over the step
     /// (`numerics.mpm.damping_on = "points"`), `Δv_p = v_p(G2P) − v_p(before)`: per component
     /// `Δv ← Δv − α |Δv| sign(v_before)`, the rule SPH applies to each particle's acceleration
-    /// (`landslide_core::damping`), so both methods damp the same thing.
+    /// (`landslide_core::damping`), so both methods damp the same thing. With FLIP/PIC the
+    /// change also holds the PIC share's pull toward the grid velocity, `(1 − θ)(Σ N v_i −
+    /// v_p)` (negligible at the default θ = 0.999), and with APIC the whole transfer's: those
+    /// are not accelerations and SPH has no counterpart, so `points` is meant for FLIP.
     ///
     /// On the nodes (the default) the rule meets forces that cancel between nodes (the shear
     /// that carries a sliding body's basal friction into it is +F on the base nodes and −F

@@ -103,6 +103,10 @@ impl<const D: usize> Mpm<D> {
             }
             Some(spec) => Some(PeriodicGrid::new(spec, dx, &scene.domain, file)?),
         };
+        landslide_core::nonlocal::check_scene(
+            scene,
+            periodic.as_ref().map(|_| "numerics.mpm.periodic"),
+        )?;
         if let Some(p) = &periodic {
             // Seeded points outside the period start at their image inside it (the grid box
             // is the period; the driver's energy starts from these positions).

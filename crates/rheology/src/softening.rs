@@ -37,8 +37,9 @@
 //!
 //! with `m = nonlocal_factor` (default 2; `m = 1` is the plain non-local average, which
 //! delays but does not stop localisation in softening plasticity: Jirásek & Rolshoven 2003,
-//! Int. J. Eng. Sci. 41; Galavi & Schweiger 2010 use m = 2). The bell of radius ℓ has the
-//! second moment of the Gaussian `exp(−(r/ℓ_G)²)` with `ℓ_G = ℓ/2`. `state[0]` keeps
+//! Int. J. Eng. Sci. 41; Galavi & Schweiger 2010 use m = 2). In 2D the bell of radius ℓ
+//! has the second moment of the Gaussian `exp(−(r/ℓ_G)²)` with `ℓ_G = ℓ/2` (in 3D with
+//! `ℓ_G = √2 ℓ/3 ≈ 0.47 ℓ`). `state[0]` keeps
 //! accumulating the *local* increments; `state[1]` holds ξ*, filled by the method before
 //! each stress update (it knows the neighbours: `landslide_core::nonlocal`), so the law
 //! stays a pure function of one point. Without `internal_length` the law carries one state

@@ -118,7 +118,7 @@ pub struct PassInput<'a, const D: usize> {
     /// Multiphase form only: artificial viscosity α of the particle's material (empty
     /// otherwise).
     pub alpha: &'a [f64],
-    /// The particles to compute, as sorted disjoint runs of indices (`solver/runs.rs`): all of
+    /// The particles to compute, as sorted disjoint runs of indices (`src/runs.rs`): all of
     /// them in pieces, or all but the wall particles out of reach of the moving material,
     /// whose list is empty and whose outputs keep the wall defaults the solver set at the list
     /// build.

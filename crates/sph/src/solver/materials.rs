@@ -293,6 +293,17 @@ fn material<const D: usize>(
     }
     let source = Rheology::<D>::pressure_source(&m.law);
     let full_stress = source == PressureSource::FullStress;
+    // SPH evaluates rate (EOS) laws twice a symplectic step with no per-particle state, so a
+    // rate law that accumulates plastic strain (`coulomb_yield` with `softening`) would index
+    // a state it was never given; MPM runs it.
+    if !full_stress && Rheology::<D>::state_len(&m.law) > 0 {
+        return Err(SceneError::new(
+            file,
+            format!("materials.{}.rheology.softening", m.name),
+            "softening of a rate law (coulomb_yield) is not supported by SPH (MPM runs it): \
+             remove `softening` or use mohr_coulomb / drucker_prager",
+        ));
+    }
     let c0 = match common {
         Some(c) if !full_stress => c,
         _ => own_sound_speed::<D>(m, c_auto),

@@ -89,6 +89,10 @@ impl<const D: usize> Sph<D> {
         let mut mats = Materials::new(scene, &store, &num, kernel.h)?;
         mats.set_phase_artificial_viscosity(&num, alpha_set);
         let periodic = periodic_direction::<D>(&num, &kernel, file)?;
+        landslide_core::nonlocal::check_scene(
+            scene,
+            periodic.as_ref().map(|_| "numerics.sph.periodic"),
+        )?;
         let mut cols = Columns::moving(store.len());
         let walls = Walls::add(
             scene, &num, kernel.h, periodic, &mats, &mut store, &mut cols,
