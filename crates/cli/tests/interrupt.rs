@@ -14,9 +14,12 @@ fn long_scene() -> String {
 }
 
 /// Start the long scene in `d` into `out` and return once it is stepping (series rows written).
+/// Through SPH (~0.7 s of wall per simulated second here): the MPM run of this 100-point
+/// column stops itself at t = 1.23 s ("energy grew", step 2 333; the same at 16944cb), which
+/// it reaches in 0.07 s of wall since the MPM hand-off fix, before the test's signal.
 fn start_long_run(d: &std::path::Path, out: &std::path::Path) -> std::process::Child {
     std::fs::write(d.join("long.json"), long_scene()).unwrap();
-    start_run(d, "long.json", "mpm", out)
+    start_run(d, "long.json", "sph", out)
 }
 
 /// Start `landslide run SCENE --method METHOD` (one thread, no VTK) into `out` and return
