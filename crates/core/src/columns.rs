@@ -37,6 +37,7 @@ pub enum Column {
     Porosity,
     DeformationGradient,
     Affine,
+    SleepClock,
 }
 
 /// What one element (one particle's entry) of a column is.
@@ -115,7 +116,7 @@ pub struct ColumnSpec {
 
 impl Column {
     /// Every column, in the order the consumers visit them.
-    pub const ALL: [Column; 17] = [
+    pub const ALL: [Column; 18] = [
         Column::Id,
         Column::Material,
         Column::Phase,
@@ -133,6 +134,7 @@ impl Column {
         Column::Porosity,
         Column::DeformationGradient,
         Column::Affine,
+        Column::SleepClock,
     ];
 
     /// The declaration of this column.
@@ -250,6 +252,14 @@ impl Column {
                 Rest::Zero,
                 false,
                 "APIC affine velocity matrix",
+            ),
+            Column::SleepClock => needed(
+                "sleep_clock",
+                E::F64,
+                Rest::Zero,
+                true,
+                "time (s) the particle and its neighbourhood have been slower than the sleep \
+                 bound; asleep from the hold time on (`numerics.sleep`, crate::sleep)",
             ),
         }
     }

@@ -18,6 +18,7 @@
 //! cost          what a run will cost (memory, steps, output) against the machine's limits
 //! seed          the particles of a Scene<D> on the global lattice: bodies, then water
 //! nonlocal      the non-local plastic strain of softening laws with an internal length
+//! sleep         the sleeping rule both methods apply (numerics.sleep): bounds and clock
 //! test_support  hand-built scenes for the unit tests (test builds only)
 //! scene         Scene<D>, the validated scene every method runs; SceneError
 //! shapes        the lattice points of a body's shape
@@ -52,6 +53,7 @@ pub mod scene;
 pub mod schema;
 pub mod seed;
 pub mod shapes;
+pub mod sleep;
 pub mod solver;
 pub mod stages;
 pub mod store;

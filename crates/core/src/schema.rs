@@ -310,4 +310,23 @@ pub struct NumericsSpec {
     pub sph: serde_json::Value,
     #[serde(default)]
     pub mpm: serde_json::Value,
+    /// Sleeping, the same rule for both methods (`crate::sleep`).
+    #[serde(default)]
+    pub sleep: SleepSpec,
+}
+
+/// `numerics.sleep`: particles (SPH) or points (MPM) that stayed slow, with everything around
+/// them, leave integration until something fast reaches them (`crate::sleep`).
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SleepSpec {
+    /// Default off: a run is then the same, byte for byte, as without the feature.
+    #[serde(default)]
+    pub enabled: bool,
+    /// Speed bound (m/s); default the scene's `rest.speed_m_s`.
+    #[serde(default)]
+    pub speed_m_s: Option<f64>,
+    /// Hold time (s); default the scene's `rest.hold_time_s`.
+    #[serde(default)]
+    pub hold_time_s: Option<f64>,
 }

@@ -22,6 +22,8 @@ pub struct OptionalColumns {
     pub water_velocity: bool,
     pub deformation_gradient: bool,
     pub affine: bool,
+    /// Sleeping (`numerics.sleep`): the per-particle sleep clock.
+    pub sleep_clock: bool,
 }
 
 impl OptionalColumns {
@@ -34,6 +36,7 @@ impl OptionalColumns {
             (self.water_velocity, Column::WaterVelocity),
             (self.deformation_gradient, Column::DeformationGradient),
             (self.affine, Column::Affine),
+            (self.sleep_clock, Column::SleepClock),
         ];
         wanted.into_iter().filter(|w| w.0).map(|w| w.1).collect()
     }
@@ -67,6 +70,9 @@ pub struct ParticleStore<const D: usize> {
     pub deformation_gradient: Option<Vec<SMatrix<f64, D, D>>>,
     /// APIC affine velocity matrix.
     pub affine: Option<Vec<SMatrix<f64, D, D>>>,
+    /// Sleeping (`numerics.sleep`, [`crate::sleep`]): how long (s) the particle and its
+    /// neighbourhood have been slower than the sleep bound; asleep from the hold time on.
+    pub sleep_clock: Option<Vec<f64>>,
 }
 
 /// One column, read-only, whatever its element type.
@@ -285,6 +291,7 @@ impl<const D: usize> ParticleStore<D> {
             Column::Porosity => fill(&mut self.porosity, n, rest),
             Column::DeformationGradient => fill(&mut self.deformation_gradient, n, rest),
             Column::Affine => fill(&mut self.affine, n, rest),
+            Column::SleepClock => fill(&mut self.sleep_clock, n, rest),
         }
     }
 
@@ -317,6 +324,7 @@ impl<const D: usize> ParticleStore<D> {
             Column::Porosity => ColumnRef::F64(self.porosity.as_deref()?),
             Column::DeformationGradient => ColumnRef::Matrix(self.deformation_gradient.as_deref()?),
             Column::Affine => ColumnRef::Matrix(self.affine.as_deref()?),
+            Column::SleepClock => ColumnRef::F64(self.sleep_clock.as_deref()?),
         })
     }
 
@@ -342,6 +350,7 @@ impl<const D: usize> ParticleStore<D> {
             Column::Porosity => ColumnVec::F64(self.porosity.as_mut()?),
             Column::DeformationGradient => ColumnVec::Matrix(self.deformation_gradient.as_mut()?),
             Column::Affine => ColumnVec::Matrix(self.affine.as_mut()?),
+            Column::SleepClock => ColumnVec::F64(self.sleep_clock.as_mut()?),
         })
     }
 
@@ -351,8 +360,8 @@ impl<const D: usize> ParticleStore<D> {
     }
 
     /// Names of every optional column, in registry order.
-    pub const OPTIONAL_COLUMN_NAMES: [&'static str; 7] = {
-        let mut out = [""; 7];
+    pub const OPTIONAL_COLUMN_NAMES: [&'static str; 8] = {
+        let mut out = [""; 8];
         let (mut k, mut j) = (0, 0);
         while k < Column::ALL.len() {
             let s = Column::ALL[k].spec();
@@ -362,7 +371,7 @@ impl<const D: usize> ParticleStore<D> {
             }
             k += 1;
         }
-        assert!(j == 7, "OPTIONAL_COLUMN_NAMES: update its length");
+        assert!(j == 8, "OPTIONAL_COLUMN_NAMES: update its length");
         out
     };
 
@@ -528,7 +537,7 @@ mod tests {
         let mut s = ParticleStore::<2>::new();
         s.push(Vector2::zeros(), Vector2::zeros(), 1.0, 1.0, 0, Phase::Soil);
         assert!(s.allocated_optional_columns().is_empty());
-        assert_eq!(s.absent_optional_columns().len(), 7);
+        assert_eq!(s.absent_optional_columns().len(), 8);
         for c in Column::ALL {
             let always = c.spec().allocation == Allocation::Always;
             assert_eq!(s.has(c), always, "{c:?}");

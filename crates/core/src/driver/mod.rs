@@ -169,9 +169,10 @@ pub fn run_controlled<const D: usize>(
     };
     let mut probes = Probes::new(scene, solver.store())?;
     let title = format!("{} ({})", scene.name, solver.method());
+    let sleep = crate::sleep::SleepBounds::of(scene);
     let mut writer = match resume {
-        Some(d) => Writer::resume(folder, &probes, options.write_vtk, title, d)?,
-        None => Writer::create(folder, &probes, options.write_vtk, title)?,
+        Some(d) => Writer::resume(folder, &probes, options.write_vtk, title, sleep, d)?,
+        None => Writer::create(folder, &probes, options.write_vtk, title, sleep)?,
     };
     let mut schedule = OutputSchedule::new(scene.end_time, scene.output.interval)
         .with_landings(probes.landing_times());

@@ -4,7 +4,8 @@
 //! mean_speed_m_s, max_speed_m_s, rms_speed_moving_m_s`, then for each tracked point
 //! `<name>_x_m, <name>_y_m[, <name>_z_m], <name>_speed_m_s`, then for each gauge
 //! `<name>_elevation_m`, then, in scenes with soil and water, the measured (soil) mass's centre
-//! `centre_x_m, centre_y_m[, centre_z_m]`. An empty field means "not defined" (no particle measured, dry
+//! `centre_x_m, centre_y_m[, centre_z_m]`, then, with sleeping on (`numerics.sleep`),
+//! `sleeping_particles` (how many are asleep). An empty field means "not defined" (no particle measured, dry
 //! gauge). Every row is flushed when written, so a run that stops keeps its rows.
 
 use super::{csv_num, csv_opt, OutputError};
@@ -25,8 +26,8 @@ pub const BASE_COLUMNS: [&str; 9] = [
     "rms_speed_moving_m_s",
 ];
 
-/// Header of a run's series for these probes.
-pub fn columns<const D: usize>(probes: &Probes<D>) -> Vec<String> {
+/// Header of a run's series for these probes (`sleeping`: with the sleeping count).
+pub fn columns<const D: usize>(probes: &Probes<D>, sleeping: bool) -> Vec<String> {
     let mut c: Vec<String> = BASE_COLUMNS.iter().map(|s| s.to_string()).collect();
     const AXES: [&str; 3] = ["x", "y", "z"];
     for t in &probes.tracked {
@@ -43,6 +44,9 @@ pub fn columns<const D: usize>(probes: &Probes<D>) -> Vec<String> {
             c.push(format!("centre_{axis}_m"));
         }
     }
+    if sleeping {
+        c.push("sleeping_particles".to_string());
+    }
     c
 }
 
@@ -54,14 +58,18 @@ pub struct SeriesWriter {
     rows: usize,
     /// Rows end with the measured mass's centre ([`Probes::report_centre`]).
     centre: bool,
+    /// Rows end with the number of sleeping particles (sleeping on).
+    sleeping: bool,
 }
 
 impl SeriesWriter {
-    /// Create the file and write the header (`centre`: rows end with the centre columns).
+    /// Create the file and write the header (`centre`: rows end with the centre columns,
+    /// `sleeping`: then with the sleeping count).
     pub fn create(
         path: impl AsRef<Path>,
         columns: &[String],
         centre: bool,
+        sleeping: bool,
     ) -> Result<Self, OutputError> {
         let path = path.as_ref().to_path_buf();
         let f = std::fs::File::create(&path).map_err(|e| OutputError::new(&path, e))?;
@@ -71,6 +79,7 @@ impl SeriesWriter {
             columns: columns.len(),
             rows: 0,
             centre,
+            sleeping,
         };
         w.write_line(&columns.join(","))?;
         Ok(w)
@@ -82,6 +91,7 @@ impl SeriesWriter {
         path: impl AsRef<Path>,
         columns: &[String],
         centre: bool,
+        sleeping: bool,
         bytes: u64,
         rows: usize,
     ) -> Result<Self, OutputError> {
@@ -93,6 +103,7 @@ impl SeriesWriter {
             columns: columns.len(),
             rows,
             centre,
+            sleeping,
         })
     }
 
@@ -107,12 +118,14 @@ impl SeriesWriter {
             .map_err(|e| OutputError::new(&self.path, e))
     }
 
-    /// Write one row for a sample (`dt` = the step that led to it, 0 at the start).
+    /// Write one row for a sample (`dt` = the step that led to it, 0 at the start;
+    /// `sleeping`: the number of sleeping particles, written when the writer has its column).
     pub fn write<const D: usize>(
         &mut self,
         sample: &Sample<D>,
         dt: f64,
         front_p995: Option<f64>,
+        sleeping: Option<usize>,
     ) -> Result<(), OutputError> {
         let mut f: Vec<String> = vec![
             csv_num(sample.time),
@@ -134,6 +147,9 @@ impl SeriesWriter {
             for a in 0..D {
                 f.push(csv_opt(sample.centre.map(|c| c[a])));
             }
+        }
+        if self.sleeping {
+            f.push(sleeping.unwrap_or(0).to_string());
         }
         debug_assert_eq!(f.len(), self.columns, "series row width");
         self.write_line(&f.join(","))?;

@@ -91,6 +91,10 @@ pub fn arrays_of<const D: usize>(store: &ParticleStore<D>, c: Column) -> Vec<Att
             }
             None => Vec::new(),
         },
+        Column::SleepClock => match &store.sleep_clock {
+            Some(c) => vec![scalar("sleep_clock", c.clone())],
+            None => Vec::new(),
+        },
     }
 }
 

@@ -3,6 +3,7 @@
 
 use super::{series, vtk, OutputError, RunFolder};
 use crate::probes::{Probes, Sample};
+use crate::sleep::SleepBounds;
 use crate::store::ParticleStore;
 
 /// Writes the outputs at output times.
@@ -14,6 +15,8 @@ pub(crate) struct Writer {
     /// Title of every VTK snapshot: `scene (method)`.
     title: String,
     last_output_time: Option<f64>,
+    /// Sleeping on: the series counts the sleeping particles.
+    sleep: Option<SleepBounds>,
 }
 
 impl Writer {
@@ -23,18 +26,21 @@ impl Writer {
         probes: &Probes<D>,
         write_vtk: bool,
         title: String,
+        sleep: Option<SleepBounds>,
     ) -> Result<Self, OutputError> {
         Ok(Self {
             series: series::SeriesWriter::create(
                 folder.series(),
-                &series::columns(probes),
+                &series::columns(probes, sleep.is_some()),
                 probes.report_centre,
+                sleep.is_some(),
             )?,
             folder,
             collection: vtk::Collection::default(),
             write_vtk,
             title,
             last_output_time: None,
+            sleep,
         })
     }
 
@@ -45,12 +51,14 @@ impl Writer {
         probes: &Probes<D>,
         write_vtk: bool,
         title: String,
+        sleep: Option<SleepBounds>,
         state: &crate::checkpoint::DriverState,
     ) -> Result<Self, OutputError> {
         let series = series::SeriesWriter::resume(
             folder.series(),
-            &series::columns(probes),
+            &series::columns(probes, sleep.is_some()),
             probes.report_centre,
+            sleep.is_some(),
             state.series_bytes,
             state.series_rows,
         )?;
@@ -65,6 +73,7 @@ impl Writer {
             write_vtk,
             title,
             last_output_time: state.last_output_time.map(|b| b.0),
+            sleep,
         })
     }
 
@@ -86,7 +95,12 @@ impl Writer {
         sample: &Sample<D>,
         dt: f64,
     ) -> Result<(), OutputError> {
-        self.series.write(sample, dt, probes.robust_front(store))?;
+        let sleeping = self
+            .sleep
+            .zip(store.sleep_clock.as_deref())
+            .map(|(b, clocks)| b.count(clocks));
+        self.series
+            .write(sample, dt, probes.robust_front(store), sleeping)?;
         if self.write_vtk {
             let k = self.collection.entries.len();
             let name = format!("snapshot_{k:05}.vtu");

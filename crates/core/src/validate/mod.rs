@@ -85,7 +85,13 @@ impl SceneFile {
         };
         let water_density = water_material.map(|m| materials[m as usize].density);
         water::saturated_soils(&cx, &materials, water_density)?;
-        times::times(&cx, self.end_time, &self.output, &self.rest)?;
+        times::times(
+            &cx,
+            self.end_time,
+            &self.output,
+            &self.rest,
+            &self.numerics.sleep,
+        )?;
         probes::probes::<D>(&cx, &self.probes, &names, self.water.is_some())?;
 
         let scene = Scene::<D> {
