@@ -87,6 +87,11 @@ enum Cmd {
         /// many seconds.
         #[arg(long)]
         budget: Option<f64>,
+        /// Run the first of each pair with sleeping on (`numerics.sleep.enabled = true`, the
+        /// scene's rest bounds) and the second with it off (and the method's switches off), for
+        /// both methods.
+        #[arg(long)]
+        sleep: bool,
         #[arg(long, default_value = default_out())]
         out: PathBuf,
         #[arg(long)]
@@ -196,6 +201,7 @@ fn main() -> Result<()> {
             cases: only,
             end_time,
             budget,
+            sleep,
             out,
             landslide,
             benchmarks_dir,
@@ -204,6 +210,7 @@ fn main() -> Result<()> {
             &only,
             end_time,
             budget,
+            sleep,
             &out,
             landslide.as_deref(),
             &benchmarks_dir,
@@ -433,6 +440,7 @@ fn speed_command(
     only: &[String],
     end_time: Option<f64>,
     budget: Option<f64>,
+    sleep: bool,
     out: &Path,
     landslide: Option<&Path>,
     benchmarks_dir: &Path,
@@ -468,7 +476,19 @@ fn speed_command(
                 out_dir: runs_dir.join(&spec.name).join(method).join(variant),
                 no_vtk: true,
             };
-            let default = job("default", scene.clone());
+            let mut default = job("default", scene.clone());
+            if sleep {
+                // The scene with sleeping on, beside the run folder.
+                let dir = runs_dir.join(&spec.name).join(method);
+                std::fs::create_dir_all(&dir)?;
+                let derived = dir.join("scene-sleep.json");
+                let text = std::fs::read_to_string(&scene)?;
+                std::fs::write(
+                    &derived,
+                    speed::with_sleep(&text).map_err(anyhow::Error::msg)?,
+                )?;
+                default.scene = derived;
+            }
             if let (Some(costs), Some(limit)) = (&costs, budget) {
                 if let Some(reason) = over_budget(costs, &default, limit) {
                     eprintln!("{} {method}: not run: {reason}", spec.name);
@@ -484,6 +504,10 @@ fn speed_command(
             let load_before = costs::load_average();
             let default = suite::run_job(&bin, &default, false).map_err(anyhow::Error::msg)?;
             let plain = match speed::switches_off(method) {
+                None if sleep => Some(
+                    suite::run_job(&bin, &job("switches-off", scene.clone()), false)
+                        .map_err(anyhow::Error::msg)?,
+                ),
                 Some(fields) => {
                     let dir = runs_dir.join(&spec.name).join(method).join("switches-off");
                     std::fs::create_dir_all(&dir)?;
@@ -505,10 +529,10 @@ fn speed_command(
                 load_after: costs::load_average(),
             });
             // After every pair, so a session cut short keeps what it measured.
-            write_speed_page(out, &rows, &skipped, end_time, budget)?;
+            write_speed_page(out, &rows, &skipped, end_time, budget, sleep)?;
         }
     }
-    write_speed_page(out, &rows, &skipped, end_time, budget)
+    write_speed_page(out, &rows, &skipped, end_time, budget, sleep)
 }
 
 fn write_speed_page(
@@ -517,14 +541,23 @@ fn write_speed_page(
     skipped: &[String],
     end_time: Option<f64>,
     budget: Option<f64>,
+    sleep: bool,
 ) -> Result<()> {
     let mut header = format!(
-        "Made by `cargo run --release -p landslide-benchmarks -- speed{}{}` on {}, {} threads available; run folders under `speed/` (not committed: rerun to get them back).",
+        "Made by `cargo run --release -p landslide-benchmarks -- speed{}{}{}` on {}, {} threads available; run folders under `speed/` (not committed: rerun to get them back).",
         end_time.map_or(String::new(), |t| format!(" --end-time {t}")),
         budget.map_or(String::new(), |b| format!(" --budget {b}")),
+        if sleep { " --sleep" } else { "" },
         costs::utc_now(),
         std::thread::available_parallelism().map_or(0, |n| n.get()),
     );
+    if sleep {
+        header.push_str(
+            " With `--sleep` the first run of each pair has sleeping on (`numerics.sleep.enabled = \
+             true`, bounds: the scene's `rest.speed_m_s` and `rest.hold_time_s`) and the second \
+             has it off, with the method's switches off too.",
+        );
+    }
     if !skipped.is_empty() {
         header.push_str("\n\nNot run (over the budget):\n");
         header.push_str(&skipped.join("\n"));

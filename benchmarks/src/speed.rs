@@ -44,6 +44,24 @@ pub fn with_numerics(scene: &str, method: &str, fields: &Value) -> Result<String
     serde_json::to_string_pretty(&v).map_err(|e| e.to_string())
 }
 
+/// The scene text with sleeping on (`numerics.sleep.enabled = true`, the scene's rest bounds).
+pub fn with_sleep(scene: &str) -> Result<String, String> {
+    let mut v: Value = serde_json::from_str(scene).map_err(|e| format!("scene: {e}"))?;
+    let root = v.as_object_mut().ok_or("scene: expected a JSON object")?;
+    let numerics = root
+        .entry("numerics")
+        .or_insert_with(|| Value::Object(Default::default()))
+        .as_object_mut()
+        .ok_or("numerics: expected an object")?;
+    let sleep = numerics
+        .entry("sleep")
+        .or_insert_with(|| Value::Object(Default::default()))
+        .as_object_mut()
+        .ok_or("numerics.sleep: expected an object")?;
+    sleep.insert("enabled".into(), Value::Bool(true));
+    serde_json::to_string_pretty(&v).map_err(|e| e.to_string())
+}
+
 /// One row: a case and method at one dp, with the defaults and (if the method has switches)
 /// with them off, and the load average around the pair.
 #[derive(Clone, Debug)]
@@ -138,6 +156,9 @@ mod tests {
         assert_eq!(v["numerics"]["sph"]["damping"], 0.05);
         assert_eq!(v["numerics"]["sph"]["active_walls"], false);
         let bare = with_numerics(r#"{"name": "y"}"#, "sph", &serde_json::json!({"a": 1})).unwrap();
+        let slept: Value = serde_json::from_str(&with_sleep(scene).unwrap()).unwrap();
+        assert_eq!(slept["numerics"]["sleep"]["enabled"], true);
+        assert_eq!(slept["numerics"]["sph"]["damping"], 0.05);
         assert_eq!(
             serde_json::from_str::<Value>(&bare).unwrap()["numerics"]["sph"]["a"],
             1

@@ -595,3 +595,35 @@ fn water_and_saturated_soil_are_checked() {
     v["probes"] = json!({ "free_surface": { "times": [0.5], "x_range": [2.0, 1.0] } });
     assert_eq!(fails(&v).path, "probes.free_surface.x_range");
 }
+
+#[test]
+fn bad_sleep_bounds_name_their_path() {
+    // numerics.sleep: a non-positive speed bound, a negative hold time, an unknown field, and
+    // sleeping on with neither its own bound nor a positive rest bound.
+    let mut v = dam();
+    v["numerics"] = json!({"sleep": {"enabled": true, "speed_m_s": 0.0}});
+    assert_eq!(
+        fails(&v).to_string(),
+        "scene.json: numerics.sleep.speed_m_s: must be > 0, got 0"
+    );
+    let mut v = dam();
+    v["numerics"] = json!({"sleep": {"enabled": true, "hold_time_s": -1.0}});
+    assert_eq!(fails(&v).path, "numerics.sleep.hold_time_s");
+    let mut v = dam();
+    v["numerics"] = json!({"sleep": {"enabled": true, "speedy": 1.0}});
+    assert!(fails(&v).to_string().contains("speedy"));
+    let mut v = dam();
+    v["rest"] = json!({"speed_m_s": 0.0});
+    v["numerics"] = json!({"sleep": {"enabled": true}});
+    assert_eq!(fails(&v).path, "numerics.sleep.speed_m_s");
+    // The defaults: the scene's rest bounds.
+    let mut v = dam();
+    v["rest"] = json!({"speed_m_s": 0.02, "hold_time_s": 2.0, "min_time_s": 1.0});
+    v["numerics"] = json!({"sleep": {"enabled": true}});
+    let text = serde_json::to_string(&v).unwrap();
+    let AnyScene::Two(scene) = load_scene_str(&text, &src()).unwrap() else {
+        panic!("2D")
+    };
+    let b = landslide_core::sleep::SleepBounds::of(&scene).expect("on");
+    assert_eq!((b.speed_m_s, b.hold_time_s, b.min_time_s), (0.02, 2.0, 1.0));
+}

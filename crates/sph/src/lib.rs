@@ -167,6 +167,19 @@
 //! `method_report.facts.active_wall_particles` (mean a step, least, most, last; and the wall
 //! particles of the scene).
 //!
+//! **Sleeping** (`numerics.sleep`, default off; the rule is `landslide_core::sleep`, the same
+//! for MPM; `solver/sleeping.rs`). A particle whose clock — the time it and its whole
+//! neighbour list have been slower than the bound (default the scene's `rest.speed_m_s`) — has
+//! reached the hold time (default `rest.hold_time_s`) falls asleep at the next list build or
+//! sleep check (every 200 steps): v = 0, and it joins the idle walls in the skipped runs (the
+//! `Pressure` stage, the pass, predictor, corrector, the constitutive update; its stress is not
+//! smoothed). Its pass inputs are those of the full `Pressure` stage of that step, so its
+//! neighbours see a particle at rest with its last density and stress. It wakes in the step
+//! after a particle of its list is faster than the bound. Symplectic integrator only.
+//! `series.csv`: `sleeping_particles`; VTK: `sleep_clock`; `summary.json`:
+//! `method_report.facts.sleeping`. Tests `tests/sleeping.rs` (still water frozen in 2D and 3D,
+//! a sliding block unchanged bit for bit, a drop waking a pool, bit-for-bit resume).
+//!
 //! Elastoplastic (full-stress) particles, and next to walls:
 //! * their pairs with wall particles use `(σ_i⁻/ρ_i² + σ_w⁻/ρ_w²)·∇W`: the compressive part of
 //!   the particle's own stress and of the wall's stress, extrapolated as in Adami's eq. 27 in

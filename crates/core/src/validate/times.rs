@@ -23,7 +23,7 @@ pub(super) fn times(
     if let Some(t) = sleep.hold_time_s {
         cx.non_negative(t, "numerics.sleep.hold_time_s")?;
     }
-    if sleep.enabled && sleep.speed_m_s.is_none() && !(rest.speed_m_s > 0.0) {
+    if sleep.enabled && sleep.speed_m_s.is_none() && rest.speed_m_s <= 0.0 {
         return Err(cx.err(
             "numerics.sleep.speed_m_s",
             "a positive speed (m/s): sleeping needs a bound, and rest.speed_m_s is 0",

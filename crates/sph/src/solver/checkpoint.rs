@@ -41,6 +41,14 @@ impl<const D: usize> Sph<D> {
         w.u64("active_max", a.max as u64);
         w.u64("active_step_sum", a.step_sum);
         w.u64("active_steps", a.steps);
+        // Sleeping on: its time, counts, pending check and mask (the clock is a store column).
+        if let Some(sl) = &self.sleep {
+            w.f64("sleep_t", sl.t);
+            w.u64("sleep_most", sl.most as u64);
+            w.u64("sleep_due", sl.due as u64);
+            let asleep: Vec<u32> = sl.asleep.iter().map(|&b| b as u32).collect();
+            w.u32s("sleep_asleep", &asleep);
+        }
     }
 
     pub(super) fn read_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
@@ -58,6 +66,7 @@ impl<const D: usize> Sph<D> {
         self.lists.near_wall = r.u32s("near_wall")?.into_iter().map(|b| b != 0).collect();
         // No idle walls until the next build: the full loops give every particle its values.
         self.lists.idle.clear();
+        self.lists.idle_walls.clear();
         self.lists.busy_walls.clear();
         self.lists.moving.clear();
         self.cols.full = r.f64s("full")?;
@@ -73,6 +82,26 @@ impl<const D: usize> Sph<D> {
             a.max = r.u64("active_max")? as usize;
             a.step_sum = r.u64("active_step_sum")?;
             a.steps = r.u64("active_steps")?;
+        }
+        if let Some(sl) = self.sleep.as_mut() {
+            sl.t = r.f64("sleep_t")?;
+            sl.most = r.u64("sleep_most")? as usize;
+            sl.due = r.u64("sleep_due")? != 0;
+            sl.asleep = r
+                .u32s("sleep_asleep")?
+                .into_iter()
+                .map(|b| b != 0)
+                .collect();
+            if sl.asleep.len() != n {
+                return Err(format!(
+                    "solver state: sleep_asleep has {} rows, the store {n}",
+                    sl.asleep.len()
+                ));
+            }
+            // The sleepers keep their pass inputs: the first `Pressure` stage runs over every
+            // particle, as after the step that put them to sleep.
+            self.sleep_set_changed();
+            self.lists.fresh = true;
         }
         for (name, len) in [
             ("list", self.lists.list.len()),

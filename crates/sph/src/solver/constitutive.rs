@@ -25,13 +25,18 @@ impl<const D: usize> Sph<D> {
     /// the stress and plastic state over `dt`, from the start of the step (symplectic: from
     /// the state the stress predictor saved).
     pub(super) fn constitutive(&mut self, dt: f64) {
+        // Walls, and the sleepers with sleeping on (`sleeping.rs`).
+        let frozen = match &self.sleep {
+            Some(sl) if sl.frozen.len() == self.store.len() => &sl.frozen,
+            _ => &self.work.is_wall,
+        };
         let st = &mut self.store;
         let mut nu = 0.0;
         if self.flags.eos_dev {
             nu = update_eos_laws(
                 &self.mats.laws,
                 &st.material,
-                &self.work.is_wall,
+                frozen,
                 &self.vgrad,
                 &st.pressure,
                 if self.flags.multi {
@@ -85,12 +90,16 @@ impl<const D: usize> Sph<D> {
         let k = st.plastic_state_len;
         let mut empty = Vec::new();
         let state = st.plastic_state.as_mut().unwrap_or(&mut empty);
+        let frozen = match &self.sleep {
+            Some(sl) if sl.frozen.len() == st.position.len() => &sl.frozen,
+            _ => &self.work.is_wall,
+        };
         if let Some(stress) = st.stress.as_mut() {
             let deriv = &self.deriv;
             update_full_stress_laws(
                 &self.mats.laws,
                 &st.material,
-                &self.work.is_wall,
+                frozen,
                 &|i| deriv[i].support,
                 &self.vgrad,
                 &st.density,
@@ -111,6 +120,8 @@ impl<const D: usize> Sph<D> {
         }
         let dev = self.num.deviatoric_smoothing_interval;
         let mean_only = dev == 0 || !(self.steps / every).is_multiple_of(dev);
+        // Sleepers keep their stress (`sleeping.rs`).
+        let keep = self.sleepers_stress();
         let st = &mut self.store;
         if let Some(stress) = st.stress.as_mut() {
             // The full-stress mask of this step's `Pressure` stage (`wall_pair_stress`).
@@ -126,6 +137,9 @@ impl<const D: usize> Sph<D> {
                 mean_only,
                 stress,
             );
+            for (i, s) in keep {
+                stress[i] = s;
+            }
         }
     }
 }

@@ -18,6 +18,7 @@ mod nonlocal;
 mod plan;
 mod pressure;
 mod report;
+mod sleeping;
 mod timestep;
 
 pub use plan::Stage;
@@ -39,6 +40,7 @@ use neighbours::Neighbours;
 use plan::{Flags, Plan};
 use pressure::Work;
 use rayon::prelude::*;
+use sleeping::Sleeping;
 use timestep::StepBounds;
 
 /// Weakly compressible SPH solver (see the crate docs for the equations).
@@ -75,6 +77,8 @@ pub struct Sph<const D: usize> {
     /// `Σ m g·Δx` of the periodic wraps so far (J): the potential energy the wraps took out
     /// of the positions ([`Solver::potential_energy_offset_j`]).
     wrapped_potential_j: f64,
+    /// Sleeping particles (`numerics.sleep`, `sleeping.rs`); None when it is off.
+    sleep: Option<Sleeping>,
 }
 
 impl<const D: usize> Sph<D> {
@@ -112,8 +116,18 @@ impl<const D: usize> Sph<D> {
         // Dry full-stress laws start from σ = 0 (the scene seeds no initial stress; an isotropic
         // geostatic start was tried and made mediterranean-2d fail earlier, step ≈ 400 vs 590);
         // saturated ones from the K0 effective stress (`multiphase.rs`).
+        let sleep = landslide_core::sleep::SleepBounds::of(scene).map(Sleeping::new);
+        if sleep.is_some() && num.integrator != Integrator::Symplectic {
+            return Err(SceneError::new(
+                file,
+                "numerics.sleep.enabled",
+                "sleeping needs numerics.sph.integrator \"symplectic\" (Verlet's update reads \
+                 every particle's previous step)",
+            ));
+        }
         let mut optional = mats.optional_columns();
         optional.pore_pressure = multi.is_some();
+        optional.sleep_clock = sleep.is_some();
         store.allocate_optional(optional);
         if num.hydrostatic_init && scene.gravity.norm() > 0.0 {
             mats.hydrostatic_density(&mut store, &scene.gravity, scene.dp);
@@ -121,7 +135,13 @@ impl<const D: usize> Sph<D> {
                 m.initial_state(&mats, &mut store, &scene.gravity, scene.dp);
             }
         }
-        let plan = Plan::new(&num, &flags, scene.boundaries.is_empty(), &mats.skipped);
+        let plan = Plan::new(
+            &num,
+            &flags,
+            scene.boundaries.is_empty(),
+            sleep.is_some(),
+            &mats.skipped,
+        );
         let n = store.len();
         if flags.eos_dev {
             cols.eta = vec![0.0; n];
@@ -146,6 +166,7 @@ impl<const D: usize> Sph<D> {
             bounds: StepBounds::default(),
             steps: 0,
             wrapped_potential_j: 0.0,
+            sleep,
         };
         sph.start();
         Ok(sph)
@@ -300,6 +321,7 @@ impl<const D: usize> Solver<D> for Sph<D> {
                 Stage::Verlet => self.verlet(dt),
                 Stage::SmoothStress => self.smooth_stress(),
                 Stage::WallContact => self.wall_contact(),
+                Stage::Sleep => self.sleep_stage(dt),
                 Stage::Check => self.check()?,
             }
             self.plan.clock.lap(k, t0);

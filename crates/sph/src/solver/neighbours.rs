@@ -33,6 +33,9 @@ pub(super) struct Neighbours<const D: usize> {
     /// loops after the first `Pressure` stage of the build's step; empty when none are
     /// skipped (switch off, Verlet, a restored run before its next build).
     pub idle: Vec<bool>,
+    /// The idle walls alone (`idle` also holds the sleepers with `numerics.sleep`,
+    /// `sleeping.rs`); empty when no wall is idle.
+    pub idle_walls: Vec<bool>,
     /// The non-idle wall particles, in index order (the Adami stage's loop when skipping).
     pub busy_walls: Vec<u32>,
     /// Set by a build: the next `Pressure` stage runs over every particle, which gives the
@@ -141,11 +144,13 @@ impl<const D: usize> Sph<D> {
             // Symplectic only: with Verlet an idle wall's density still alternates between its
             // two last values (ρ^{n+1} = ρ^{n−1} + 2 dt·0), which only the full loops follow.
             lists.idle.clear();
+            lists.idle_walls.clear();
             lists.busy_walls.clear();
             if self.num.integrator == Integrator::Symplectic {
                 lists
-                    .idle
+                    .idle_walls
                     .extend((0..phase.len()).map(|i| phase[i] == Phase::Boundary && !mask[i]));
+                lists.idle.clone_from(&lists.idle_walls);
                 lists.busy_walls.extend(
                     (0..phase.len())
                         .filter(|&i| phase[i] == Phase::Boundary && mask[i])
@@ -174,6 +179,7 @@ impl<const D: usize> Sph<D> {
             let walls = phase.iter().filter(|&&p| p == Phase::Boundary).count();
             lists.active.built(walls, lists.builds == 0);
             lists.idle.clear();
+            lists.idle_walls.clear();
             lists.busy_walls.clear();
         }
         // Moving particles with a wall particle in their list: only they can reach a wall face
@@ -203,6 +209,11 @@ impl<const D: usize> Sph<D> {
         lists.x_built.clone_from(&self.store.position);
         lists.moving = moving_indices(phase);
         lists.builds += 1;
+        // Sleeping: the ready particles fall asleep now, before the `Pressure` stage that runs
+        // over every particle (`sleeping.rs`); the idle mask gets the sleepers.
+        if self.sleep.is_some() {
+            self.fall_asleep();
+        }
     }
 }
 

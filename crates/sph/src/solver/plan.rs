@@ -70,6 +70,8 @@ pub enum Stage {
     SmoothStress,
     /// Kinematic wall contact of moving particles (see `Sph::wall_contact`).
     WallContact,
+    /// Sleep clocks, waking, the periodic sleep check (`numerics.sleep` only; `sleeping.rs`).
+    Sleep,
     /// Non-finite check.
     Check,
 }
@@ -98,6 +100,7 @@ impl Stage {
             Stage::Verlet => "Verlet update",
             Stage::SmoothStress => "stress smoothing",
             Stage::WallContact => "kinematic wall contact (moving particles)",
+            Stage::Sleep => "sleep clocks and waking (numerics.sleep)",
             Stage::Check => "non-finite check",
         }
     }
@@ -118,13 +121,21 @@ impl Plan {
         num: &SphNumerics,
         flags: &Flags,
         boundaries_empty: bool,
+        sleeping: bool,
         material_skips: &[String],
     ) -> Self {
-        let stages = build_plan(num, flags, boundaries_empty);
+        let mut stages = build_plan(num, flags, boundaries_empty);
+        let mut skipped = skipped_terms(flags, material_skips);
+        if sleeping {
+            // After the step's last change of the state, before the check.
+            stages.insert(stages.len() - 1, Stage::Sleep);
+        } else {
+            skipped.push("sleeping (numerics.sleep off)".into());
+        }
         let clock = StageClock::new(stages.len());
         Self {
             stages,
-            skipped: skipped_terms(flags, material_skips),
+            skipped,
             clock,
         }
     }

@@ -66,6 +66,9 @@ impl<const D: usize> Sph<D> {
         if let Some(m) = &self.multi {
             put("multiphase", m.facts(&self.mats));
         }
+        if let Some(sl) = &self.sleep {
+            put("sleeping", sl.facts());
+        }
         let names = || self.plan.stages.iter().map(|s| s.name());
         facts.insert(
             "stage_wall_seconds".into(),
