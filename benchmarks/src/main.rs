@@ -461,6 +461,14 @@ fn speed_command(
     let runs_dir = out.join("speed");
     let mut rows = Vec::new();
     let mut skipped = Vec::new();
+    // The command line's selection, for the page's header.
+    let mut selection = String::new();
+    if methods != ["sph", "mpm"] {
+        selection.push_str(&format!(" --methods {}", methods.join(",")));
+    }
+    if !only.is_empty() {
+        selection.push_str(&format!(" --cases {}", only.join(",")));
+    }
     for spec in &specs {
         let scene = benchmarks_dir
             .join("cases")
@@ -529,22 +537,23 @@ fn speed_command(
                 load_after: costs::load_average(),
             });
             // After every pair, so a session cut short keeps what it measured.
-            write_speed_page(out, &rows, &skipped, end_time, budget, sleep)?;
+            write_speed_page(out, &rows, &skipped, &selection, end_time, budget, sleep)?;
         }
     }
-    write_speed_page(out, &rows, &skipped, end_time, budget, sleep)
+    write_speed_page(out, &rows, &skipped, &selection, end_time, budget, sleep)
 }
 
 fn write_speed_page(
     out: &Path,
     rows: &[landslide_benchmarks::speed::SpeedRow],
     skipped: &[String],
+    selection: &str,
     end_time: Option<f64>,
     budget: Option<f64>,
     sleep: bool,
 ) -> Result<()> {
     let mut header = format!(
-        "Made by `cargo run --release -p landslide-benchmarks -- speed{}{}{}` on {}, {} threads available; run folders under `speed/` (not committed: rerun to get them back).",
+        "Made by `cargo run --release -p landslide-benchmarks -- speed{selection}{}{}{}` on {}, {} threads available; run folders under `speed/` (not committed: rerun to get them back).",
         end_time.map_or(String::new(), |t| format!(" --end-time {t}")),
         budget.map_or(String::new(), |b| format!(" --budget {b}")),
         if sleep { " --sleep" } else { "" },
