@@ -2,7 +2,8 @@
 //! (the reorder cadence counts it), the last step's dt and, in a two-phase scene, the water
 //! exchange's running unmatched volume (`water::interface`) and, with a periodic direction,
 //! the potential energy of the wraps so far (`crate::periodic`; the energy log continues from
-//! it). The grid, the stencils and the
+//! it) and, with sleeping on, the simulated time and the most points asleep so far
+//! (`crate::sleep`; the clocks are a store column). The grid, the stencils and the
 //! contact cache are rebuilt from the points every step, and the law state, the deformation
 //! (J in `volume`), APIC's affine matrices and the stresses are store columns.
 
@@ -19,6 +20,11 @@ impl<const D: usize> Mpm<D> {
         if self.periodic.is_some() {
             w.f64("wrapped_potential_j", self.wrapped_potential_j);
         }
+        if let Some(s) = &self.sleep {
+            w.f64("sleep_time", s.time);
+            w.u64("sleep_most_asleep", s.most_asleep as u64);
+            w.u64("sleep_last_asleep", s.last_asleep as u64);
+        }
     }
 
     pub(crate) fn read_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
@@ -29,6 +35,11 @@ impl<const D: usize> Mpm<D> {
         }
         if self.periodic.is_some() {
             self.wrapped_potential_j = r.f64("wrapped_potential_j")?;
+        }
+        if let Some(s) = &mut self.sleep {
+            s.time = r.f64("sleep_time")?;
+            s.most_asleep = r.u64("sleep_most_asleep")? as usize;
+            s.last_asleep = r.u64("sleep_last_asleep")? as usize;
         }
         Ok(())
     }

@@ -82,6 +82,8 @@ impl<const D: usize> Mpm<D> {
             None => &mut self.no_state,
         };
         let stress = st.stress.as_mut().expect("allocated in new");
+        // Sleeping points keep stress, volume, density, pressure and law state.
+        let asleep = self.sleep.as_ref().filter(|s| s.any).map(|s| &s.asleep[..]);
         stress
             .par_iter_mut()
             .with_min_len(POINTS_PER_HEAVY_TASK)
@@ -91,6 +93,9 @@ impl<const D: usize> Mpm<D> {
             .zip(state.par_chunks_mut(k))
             .enumerate()
             .for_each(|(p, ((((sig, vol), rho), pres), s))| {
+                if asleep.is_some_and(|a| a[p]) {
+                    return;
+                }
                 let mm = &models[st.material[p] as usize];
                 let l = gradient(&stencils[p], grid, inv, &(pos[p] * inv), |n| n.velocity);
                 // Smoothed EOS points: volume, density and the cell pressure are already set.
@@ -162,6 +167,10 @@ impl<const D: usize> Mpm<D> {
         self.smoothing.dj.resize(n, 1.0);
         self.smoothing.cell_of.resize(n, 0);
         let periodic = self.periodic.as_ref();
+        // A sleeping point counts in its cell's means with no volume change (ΔJ = 1) and its
+        // own pressure, and keeps its volume, density and pressure (`crate::sleep`).
+        let asleep = self.sleep.as_ref().filter(|s| s.any).map(|s| &s.asleep[..]);
+        let awake = |p: usize| !asleep.is_some_and(|a| a[p]);
         {
             let pos = &st.position;
             self.smoothing
@@ -172,8 +181,12 @@ impl<const D: usize> Mpm<D> {
                 .enumerate()
                 .for_each(|(p, (dj, cell))| {
                     let x = pos[p] * inv;
-                    let l = gradient(&stencils[p], grid, inv, &x, |n| n.velocity);
-                    *dj = det(&(SMatrix::<f64, D, D>::identity() + l * dt));
+                    *dj = if awake(p) {
+                        let l = gradient(&stencils[p], grid, inv, &x, |n| n.velocity);
+                        det(&(SMatrix::<f64, D, D>::identity() + l * dt))
+                    } else {
+                        1.0
+                    };
                     let mut k = 0usize;
                     for a in 0..D {
                         let mut c = x[a].floor() as i64;
@@ -209,7 +222,7 @@ impl<const D: usize> Mpm<D> {
             .enumerate()
             .for_each(|(p, (((vol, rho), pres), dj))| {
                 let mm = &models[material[p] as usize];
-                if eos[material[p] as usize] {
+                if eos[material[p] as usize] && awake(p) {
                     let c = cell_sum[cell_of[p] as usize];
                     // The cell's mean volume ratio of this step (read by the bulk viscosity).
                     *dj = c[0] / c[1];
@@ -236,8 +249,9 @@ impl<const D: usize> Mpm<D> {
             .zip(st.material.par_iter())
             .zip(self.smoothing.cell_of.par_iter())
             .zip(self.smoothing.dj.par_iter())
-            .for_each(|(((pres, &m), &cell), &dj)| {
-                if eos[m as usize] {
+            .enumerate()
+            .for_each(|(p, (((pres, &m), &cell), &dj))| {
+                if eos[m as usize] && awake(p) {
                     let c = sums[cell as usize];
                     *pres = c[0] / c[1];
                     if b1 > 0.0 {

@@ -67,6 +67,12 @@ impl<const D: usize> Mpm<D> {
             .with_min_len(POINTS_PER_HEAVY_TASK)
             .zip(self.store.position.par_iter())
             .for_each(|(s, x)| *s = Stencil::new(shape, x, inv));
-        self.slabs.build(&self.stencils, &self.grid.layout);
+        // Sleeping (`crate::sleep`): only the points that act on a node an awake point reads.
+        match self.sleeping_scatter() {
+            None => self.slabs.build(&self.stencils, &self.grid.layout),
+            Some(keep) => self
+                .slabs
+                .build_of(&self.stencils, &self.grid.layout, Some(&keep)),
+        }
     }
 }

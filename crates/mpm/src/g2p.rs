@@ -22,6 +22,9 @@ impl<const D: usize> Mpm<D> {
             self.v_before_g2p.clone_from(&self.store.velocity);
         }
         let pos = &self.store.position;
+        // Sleeping points (`crate::sleep`) keep their velocity (zero) and affine matrix and
+        // do not move.
+        let asleep = self.sleep.as_ref().filter(|s| s.any).map(|s| &s.asleep[..]);
         match self.num.transfer {
             Transfer::FlipPic => {
                 let theta = self.num.flip_fraction;
@@ -32,6 +35,10 @@ impl<const D: usize> Mpm<D> {
                     .zip(self.v_move.par_iter_mut())
                     .enumerate()
                     .for_each(|(p, (v, vm))| {
+                        if asleep.is_some_and(|a| a[p]) {
+                            *vm = SVector::zeros();
+                            return;
+                        }
                         let xi = pos[p] * inv;
                         let mut vg = SVector::<f64, D>::zeros();
                         let mut dv = SVector::<f64, D>::zeros();
@@ -62,6 +69,10 @@ impl<const D: usize> Mpm<D> {
                     .zip(affine.par_iter_mut())
                     .enumerate()
                     .for_each(|(p, ((v, vm), c))| {
+                        if asleep.is_some_and(|a| a[p]) {
+                            *vm = SVector::zeros();
+                            return;
+                        }
                         let xi = pos[p] * inv;
                         let mut vg = SVector::<f64, D>::zeros();
                         let mut cm = SMatrix::<f64, D, D>::zeros();
@@ -137,6 +148,7 @@ impl<const D: usize> Mpm<D> {
         };
         let tol = self.num.penetration_tolerance * self.dx;
         let ids = &self.store.id;
+        let asleep = self.sleep.as_ref().filter(|s| s.any).map(|s| &s.asleep[..]);
         let (stencils, near, layout) =
             (&self.stencils, &self.contact_cache.near, &self.grid.layout);
         let first_bad = self
@@ -147,6 +159,10 @@ impl<const D: usize> Mpm<D> {
             .zip(self.store.velocity.par_iter_mut())
             .enumerate()
             .filter_map(|(p, (x, v))| {
+                // A sleeping point has not moved since it was projected.
+                if asleep.is_some_and(|a| a[p]) {
+                    return None;
+                }
                 // Only points whose nearest node of this step is near a boundary can be behind
                 // one (see `near_distance`).
                 let mut centre = 0usize;

@@ -149,6 +149,7 @@ pub mod periodic;
 pub mod plan;
 mod report;
 pub mod shape;
+mod sleep;
 pub mod solver;
 mod timestep;
 pub mod transfer;

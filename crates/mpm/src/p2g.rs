@@ -70,7 +70,12 @@ impl<const D: usize> Mpm<D> {
         let stencils = &self.stencils;
         let affine = st.affine.as_deref();
         let layout = self.grid.layout;
+        // A sleeping point's momentum is zero (`crate::sleep`): nothing to add.
+        let asleep = self.sleep.as_ref().filter(|s| s.any).map(|s| &s.asleep[..]);
         scatter(&mut self.grid, &self.slabs, |p, chunk, row_offset| {
+            if asleep.is_some_and(|a| a[p]) {
+                return;
+            }
             let m = st.mass[p];
             let v = st.velocity[p];
             let xi = st.position[p] * inv;

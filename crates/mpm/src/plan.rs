@@ -78,6 +78,9 @@ pub enum Stage {
     PeriodicSync,
     /// Points past one end of the period put back at the other (energy of the jump kept).
     PeriodicWrap,
+    /// Sleeping (`numerics.sleep` only; `crate::sleep`): every point's sleep clock ticks;
+    /// points calm for the hold time fall asleep.
+    Sleep,
 }
 
 impl Stage {
@@ -115,6 +118,7 @@ impl Stage {
             Stage::PeriodicFold => "periodic fold of ghost nodes",
             Stage::PeriodicSync => "periodic sync of ghost nodes",
             Stage::PeriodicWrap => "periodic wrap of points",
+            Stage::Sleep => "sleep clocks (numerics.sleep)",
         }
     }
 }
@@ -131,13 +135,15 @@ pub struct Plan {
 /// scene is two-phase (`two_phase`: it has saturated soil; `crate::water`). A two-phase plan
 /// replaces P2G, the integration, G2P, the remap and the constitutive stage by their
 /// two-phase versions and adds the water's nodal-velocity and contact stages; a one-phase plan
-/// has none of them.
+/// has none of them. With `sleeping` (`numerics.sleep` on) the step ends with the sleep
+/// clocks ([`Stage::Sleep`]).
 pub fn build_plan<const D: usize>(
     scene: &Scene<D>,
     num: &MpmNumerics,
     models: &[MaterialModel],
     smoothed: &[bool],
     two_phase: bool,
+    sleeping: bool,
 ) -> Plan {
     let contact = !scene.boundaries.is_empty();
     let mut skipped = Vec::new();
@@ -235,6 +241,11 @@ pub fn build_plan<const D: usize>(
         stages.push(Stage::Project);
     }
     stages.push(Stage::Check);
+    if sleeping {
+        stages.push(Stage::Sleep);
+    } else {
+        skipped.push("sleeping points (numerics.sleep off)".to_string());
+    }
 
     // Terms inside the constitutive stage (its volumetric smoothing and bulk viscosity).
     if smoothed.iter().any(|&b| b) && num.bulk_viscosity == 0.0 {

@@ -96,6 +96,7 @@ impl<const D: usize> Mpm<D> {
                 ws.exchange_unmatched.into(),
             );
         }
+        self.sleep_facts(&mut facts);
         let names = self.plan.stages.iter().map(|s| s.name());
         facts.insert(
             "stage_wall_seconds".into(),
@@ -125,6 +126,7 @@ impl<const D: usize> Mpm<D> {
             + self.no_state.capacity() * 8
             + self.smoothing.heap_bytes()
             + self.grid.heap_bytes()
+            + self.sleep.as_ref().map_or(0, |s| s.heap_bytes())
             + self.water.as_ref().map_or(0, |w| {
                 w.grid.heap_bytes()
                     + w.cell_means.heap_bytes()

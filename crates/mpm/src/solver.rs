@@ -14,11 +14,13 @@ use crate::periodic::PeriodicGrid;
 use crate::plan::{build_plan, Plan};
 use crate::report;
 use crate::shape::Shape1;
+use crate::sleep::Sleep;
 use crate::transfer::{Slabs, Stencil};
 use crate::water::{Carrier, TwoPhase, WaterGrid, WaterState};
 use landslide_core::columns::Column;
 use landslide_core::geometry::Aabb;
 use landslide_core::scene::{Scene, SceneError};
+use landslide_core::sleep::SleepBounds;
 use landslide_core::stages::StageClock;
 use landslide_core::{MethodReport, OptionalColumns, ParticleStore, Solver, StepError};
 use nalgebra::SVector;
@@ -61,6 +63,8 @@ pub struct Mpm<const D: usize> {
     pub(crate) no_state: Vec<f64>,
     // The water field of a two-phase scene (None: dry or water-only, nothing allocated).
     pub(crate) water: Option<WaterState<D>>,
+    /// Sleeping points (`numerics.sleep`; None when off, `crate::sleep`).
+    pub(crate) sleep: Option<Sleep>,
     // The plan and the run's bookkeeping.
     pub(crate) plan: Plan,
     pub(crate) clock: StageClock,
@@ -114,7 +118,23 @@ impl<const D: usize> Mpm<D> {
                 *x = p.wrap_position(*x);
             }
         }
+        let sleep_bounds = SleepBounds::of(scene);
+        if sleep_bounds.is_some() {
+            let why = if two_phase.is_some() {
+                Some("sleeping is not available in MPM with saturated soil (the pore pressure of a resting skeleton still changes): set it to false")
+            } else if periodic.is_some() {
+                Some("sleeping is not available in MPM with a periodic direction (numerics.mpm.periodic): set it to false")
+            } else {
+                None
+            };
+            if let Some(why) = why {
+                return Err(SceneError::new(file, "numerics.sleep.enabled", why));
+            }
+        }
         let state_len = allocate_columns(&mut store, &models, &num, two_phase.as_ref());
+        if sleep_bounds.is_some() {
+            store.allocate(Column::SleepClock, 0);
+        }
         let k0 = match &two_phase {
             Some(tp) => {
                 geostatic::set_two_phase_initial_state(scene, &num, &models, tp, &mut store)?
@@ -135,6 +155,7 @@ impl<const D: usize> Mpm<D> {
             &models,
             &smoothing.materials,
             two_phase.is_some(),
+            sleep_bounds.is_some(),
         );
         let initial = geostatic::initial_stress_kind(scene, &num);
         let mut facts = report::scene_facts(&num, dx, initial, &models, &smoothing.materials, &k0);
@@ -178,6 +199,7 @@ impl<const D: usize> Mpm<D> {
                 node_exchange: Vec::new(),
                 equalise: Default::default(),
             }),
+            sleep: sleep_bounds.map(Sleep::new),
             clock: StageClock::new(plan.stages.len()),
             plan,
             facts,
@@ -259,6 +281,7 @@ impl<const D: usize> Mpm<D> {
             Stage::PeriodicFold => self.periodic_fold(),
             Stage::PeriodicSync => self.periodic_sync(),
             Stage::PeriodicWrap => self.periodic_wrap(),
+            Stage::Sleep => self.tick_sleep(dt),
         }
         Ok(())
     }

@@ -312,23 +312,40 @@ pub struct Slabs {
 
 impl Slabs {
     pub fn build<const D: usize>(&mut self, stencils: &[Stencil<D>], grid: &Layout<D>) {
+        self.build_of(stencils, grid, None);
+    }
+
+    /// [`Self::build`] of the points `p` with `keep[p]` only (all when `keep` is None): the
+    /// scatters then visit only those (sleeping points that share no node with an awake one
+    /// scatter nothing, `crate::sleep`). Same order among the kept points.
+    pub fn build_of<const D: usize>(
+        &mut self,
+        stencils: &[Stencil<D>],
+        grid: &Layout<D>,
+        keep: Option<&[bool]>,
+    ) {
         let nslab = grid.n[0].div_ceil(SLAB_ROWS);
         let slab_of = |s: &Stencil<D>| (s.axes[0].base - grid.lo[0]) as usize / SLAB_ROWS;
+        let kept = |p: usize| keep.is_none_or(|k| k[p]);
         self.start.clear();
         self.start.resize(nslab + 1, 0);
-        for s in stencils {
-            self.start[slab_of(s) + 1] += 1;
+        for (p, s) in stencils.iter().enumerate() {
+            if kept(p) {
+                self.start[slab_of(s) + 1] += 1;
+            }
         }
         for k in 0..nslab {
             self.start[k + 1] += self.start[k];
         }
         let mut fill = self.start.clone();
         self.order.clear();
-        self.order.resize(stencils.len(), 0);
+        self.order.resize(self.start[nslab], 0);
         for (p, s) in stencils.iter().enumerate() {
-            let b = slab_of(s);
-            self.order[fill[b]] = p as u32;
-            fill[b] += 1;
+            if kept(p) {
+                let b = slab_of(s);
+                self.order[fill[b]] = p as u32;
+                fill[b] += 1;
+            }
         }
     }
 }

@@ -1,0 +1,207 @@
+//! Sleeping material points (`numerics.sleep`, default off; the rule and its bounds are
+//! `landslide_core::sleep`). The MPM side of the rule:
+//!
+//! * **Neighbourhood** = the points sharing a grid node of the point's stencil (a node where
+//!   both have a non-zero weight). After a step
+//!   ([`Stage::Sleep`](crate::Stage::Sleep)) every node of a non-slow point's stencil is
+//!   marked; a point is *calm* when it is slow and no node of its stencil is marked; its
+//!   clock ticks (`SleepBounds::tick`). A point whose clock reaches the hold time has its
+//!   velocity (and APIC affine matrix) set to zero: it is asleep.
+//! * **A sleeping point** skips G2P (its position, velocity, F = J, affine stay), the
+//!   constitutive update (stress, volume, density, pressure, law state stay; in the
+//!   volumetric smoothing it counts with ΔJ = 1 and its own pressure), the remap (it would
+//!   add zero momentum), the move and the projection.
+//! * **Which points scatter** (`Stage::Stencils`): the nodes of the awake points' stencils
+//!   are *live*; a sleeping point scatters its mass, its (zero) momentum and its stress and
+//!   gravity forces in P2G when one of its nodes is live, so every live node holds exactly
+//!   the mass, momentum and force it would hold without sleeping and the awake points feel
+//!   the deposit as before. A sleeping point with no live node scatters nothing: the nodes
+//!   only sleepers touch carry no mass (or the partial mass of a border sleeper), are read by
+//!   no awake point (an awake point's nodes are live by definition) and by no sleeper (a
+//!   sleeper gathers nothing), so what they would compute is never used: that is the saving.
+//!   Their cost is then the mass test of the dense node passes, and a deep deposit costs no
+//!   scatter, gather or return map.
+//! * **Waking**: a fast point reaching a sleeper's nodes marks them, the sleeper's clock is
+//!   reset to 0 and it takes part again from the next step (with zero velocity, its stress
+//!   as it was).
+//!
+//! Not offered with saturated soil (the pore pressure of a resting skeleton still
+//! consolidates) nor with a periodic direction (a ghost node and its image would have to be
+//! marked together): `Mpm::new` refuses them with the path.
+
+use crate::solver::Mpm;
+use crate::transfer::Stencil;
+use landslide_core::sleep::SleepBounds;
+use nalgebra::SVector;
+use rayon::prelude::*;
+
+use crate::grid::Layout;
+use crate::parallel::POINTS_PER_HEAVY_TASK;
+
+/// What the solver keeps for sleeping (None when `numerics.sleep` is off).
+#[derive(Clone, Debug)]
+pub(crate) struct Sleep {
+    pub bounds: SleepBounds,
+    /// Simulated time at the end of the last step (s): the rule starts at `rest.min_time_s`.
+    pub time: f64,
+    /// Per point: asleep during this step (from the clock at the start of the step).
+    pub asleep: Vec<bool>,
+    /// Whether any point is asleep this step.
+    pub any: bool,
+    /// Per node of this step's box: marked (touched by an awake point in `Stencils`, by a
+    /// non-slow point in `Sleep`); scratch.
+    marks: Vec<bool>,
+    /// Most points asleep at once so far, and after the last step.
+    pub most_asleep: usize,
+    pub last_asleep: usize,
+}
+
+impl Sleep {
+    pub fn new(bounds: SleepBounds) -> Self {
+        Self {
+            bounds,
+            time: 0.0,
+            asleep: Vec::new(),
+            any: false,
+            marks: Vec::new(),
+            most_asleep: 0,
+            last_asleep: 0,
+        }
+    }
+
+    pub fn heap_bytes(&self) -> usize {
+        self.asleep.capacity() + self.marks.capacity()
+    }
+
+    /// Mark the nodes of the stencils of the points `p` with `pick(p)`.
+    fn mark<const D: usize>(
+        &mut self,
+        stencils: &[Stencil<D>],
+        layout: &Layout<D>,
+        pick: impl Fn(usize) -> bool,
+    ) {
+        self.marks.clear();
+        self.marks.resize(nodes_of(layout), false);
+        for (p, s) in stencils.iter().enumerate() {
+            if pick(p) {
+                for_each_node(s, layout, |k| self.marks[k] = true);
+            }
+        }
+    }
+
+    /// Whether a node of stencil `s` is marked.
+    fn touches_mark<const D: usize>(&self, s: &Stencil<D>, layout: &Layout<D>) -> bool {
+        let mut any = false;
+        for_each_node(s, layout, |k| any |= self.marks[k]);
+        any
+    }
+}
+
+fn nodes_of<const D: usize>(layout: &Layout<D>) -> usize {
+    layout.n.iter().product()
+}
+
+/// `f(k)` for the linear index of each node of stencil `s` with a non-zero weight (the nodes
+/// the point actually shares: GIMP's support is narrower than its three nodes, and a node
+/// outside it neither gives nor takes anything from the point).
+#[inline]
+fn for_each_node<const D: usize>(s: &Stencil<D>, layout: &Layout<D>, mut f: impl FnMut(usize)) {
+    s.for_each(layout, 0, 1.0, &SVector::zeros(), |k, w, _, _| {
+        if w > 0.0 {
+            f(k)
+        }
+    });
+}
+
+impl<const D: usize> Mpm<D> {
+    /// In `Stencils`, after the stencils: which points are asleep this step, and which of
+    /// them scatter (those with a node an awake point shares). Returns the points to scatter,
+    /// or None when every point scatters (nobody asleep, or sleeping off).
+    pub(crate) fn sleeping_scatter(&mut self) -> Option<Vec<bool>> {
+        let sleep = self.sleep.as_mut()?;
+        let clocks = self.store.sleep_clock.as_deref().expect("allocated in new");
+        let bounds = sleep.bounds;
+        sleep.asleep.clear();
+        sleep
+            .asleep
+            .extend(clocks.iter().map(|&c| bounds.asleep(c)));
+        sleep.any = sleep.asleep.iter().any(|&a| a);
+        if !sleep.any {
+            return None;
+        }
+        let layout = self.grid.layout;
+        let asleep = std::mem::take(&mut sleep.asleep);
+        sleep.mark(&self.stencils, &layout, |p| !asleep[p]);
+        let scatters = self
+            .stencils
+            .iter()
+            .zip(&asleep)
+            .map(|(s, &a)| !a || sleep.touches_mark(s, &layout))
+            .collect();
+        sleep.asleep = asleep;
+        Some(scatters)
+    }
+
+    /// The sleep stage, last of a step: advance the simulated time, tick every point's clock
+    /// (calm: slow with no non-slow point on a node of its stencil) and put to sleep those
+    /// whose clock reached the hold time (velocity and affine matrix zero).
+    #[inline(never)]
+    pub(crate) fn tick_sleep(&mut self, dt: f64) {
+        let Some(sleep) = self.sleep.as_mut() else {
+            return;
+        };
+        sleep.time += dt;
+        let (bounds, t) = (sleep.bounds, sleep.time);
+        let layout = self.grid.layout;
+        let st = &mut self.store;
+        let slow: Vec<bool> = st
+            .velocity
+            .iter()
+            .map(|v| bounds.slow_sq(v.norm_squared()))
+            .collect();
+        sleep.mark(&self.stencils, &layout, |p| !slow[p]);
+        let sleep = &*sleep;
+        let stencils = &self.stencils;
+        let clocks = st.sleep_clock.as_mut().expect("allocated in new");
+        let fell_asleep: Vec<usize> = clocks
+            .par_iter_mut()
+            .with_min_len(POINTS_PER_HEAVY_TASK)
+            .enumerate()
+            .filter_map(|(p, c)| {
+                let calm = slow[p] && !sleep.touches_mark(&stencils[p], &layout);
+                let was = sleep.asleep.get(p).copied().unwrap_or(false);
+                *c = bounds.tick(*c, calm, dt, t);
+                (bounds.asleep(*c) && !was).then_some(p)
+            })
+            .collect();
+        for &p in &fell_asleep {
+            st.velocity[p] = SVector::zeros();
+            if let Some(c) = st.affine.as_mut() {
+                c[p] = nalgebra::SMatrix::zeros();
+            }
+        }
+        let clocks = st.sleep_clock.as_deref().expect("allocated in new");
+        let n = bounds.count(clocks);
+        let sleep = self.sleep.as_mut().expect("checked above");
+        sleep.last_asleep = n;
+        sleep.most_asleep = sleep.most_asleep.max(n);
+    }
+
+    /// The report's facts of sleeping (on only; off, the plan's skipped list says so): the
+    /// bounds, the most points asleep at once and the number asleep after the last step.
+    pub(crate) fn sleep_facts(&self, facts: &mut serde_json::Map<String, serde_json::Value>) {
+        if let Some(s) = &self.sleep {
+            facts.insert(
+                "sleep".into(),
+                serde_json::json!({
+                    "enabled": true,
+                    "speed_m_s": s.bounds.speed_m_s,
+                    "hold_time_s": s.bounds.hold_time_s,
+                    "min_time_s": s.bounds.min_time_s,
+                    "most_asleep": s.most_asleep,
+                    "last_asleep": s.last_asleep,
+                }),
+            );
+        }
+    }
+}
