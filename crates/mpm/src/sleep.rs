@@ -106,11 +106,41 @@ fn nodes_of<const D: usize>(layout: &Layout<D>) -> usize {
 /// outside it neither gives nor takes anything from the point).
 #[inline]
 fn for_each_node<const D: usize>(s: &Stencil<D>, layout: &Layout<D>, mut f: impl FnMut(usize)) {
-    s.for_each(layout, 0, 1.0, &SVector::zeros(), |k, w, _, _| {
-        if w > 0.0 {
-            f(k)
+    // N_i = Π_a w_a(i_a): non-zero exactly where every axis weight is, so the nodes are the
+    // product of each axis' nodes of non-zero weight (no weight product needed).
+    let mut len = [0usize; D];
+    let mut origin = 0usize;
+    for a in 0..D {
+        let ax = &s.axes[a];
+        let first = ax.w.iter().position(|&w| w > 0.0).unwrap_or(3);
+        let last = ax.w.iter().rposition(|&w| w > 0.0).map_or(0, |l| l + 1);
+        if first >= last {
+            return;
         }
-    });
+        len[a] = last - first;
+        origin += ((ax.base - layout.lo[a]) as usize + first) * layout.stride[a];
+    }
+    let mut o = [0usize; D];
+    loop {
+        let mut k = origin;
+        for a in 0..D {
+            k += o[a] * layout.stride[a];
+        }
+        f(k);
+        // Odometer over the axes, the last fastest.
+        let mut a = D;
+        loop {
+            if a == 0 {
+                return;
+            }
+            a -= 1;
+            o[a] += 1;
+            if o[a] < len[a] {
+                break;
+            }
+            o[a] = 0;
+        }
+    }
 }
 
 impl<const D: usize> Mpm<D> {
@@ -154,6 +184,12 @@ impl<const D: usize> Mpm<D> {
         let (bounds, t) = (sleep.bounds, sleep.time);
         let layout = self.grid.layout;
         let st = &mut self.store;
+        let clocks = st.sleep_clock.as_mut().expect("allocated in new");
+        if t < bounds.min_time_s {
+            // Nothing counts yet (`SleepBounds::tick`): no neighbourhood to look at.
+            clocks.iter_mut().for_each(|c| *c = 0.0);
+            return;
+        }
         let slow: Vec<bool> = st
             .velocity
             .iter()
@@ -203,5 +239,48 @@ impl<const D: usize> Mpm<D> {
                 }),
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Grid;
+    use crate::shape::Shape1;
+
+    /// The nodes [`for_each_node`] visits are exactly those of the stencil with N > 0, in the
+    /// same order (reference: `Stencil::for_each`, the scatter's own visitor), for GIMP (whose
+    /// support leaves some of the three nodes at zero weight), the linear hat and the
+    /// quadratic B-spline, in 2D and 3D.
+    fn nodes_agree<const D: usize>() {
+        let dx = 0.1;
+        let mut grid = Grid::<D>::new(dx);
+        grid.cover(&SVector::repeat(-0.33), &SVector::repeat(0.71));
+        for shape in [
+            Shape1::Gimp { l: 0.25 },
+            Shape1::Linear,
+            Shape1::QuadraticBspline,
+        ] {
+            for t in 0..60 {
+                let x =
+                    SVector::<f64, D>::from_fn(|a, _| -0.3 + (0.0173 * (t * (a + 2)) as f64) % 1.0);
+                let st = Stencil::new(shape, &x, 1.0 / dx);
+                let mut reference = Vec::new();
+                st.for_each(&grid.layout, 0, 1.0, &SVector::zeros(), |k, w, _, _| {
+                    if w > 0.0 {
+                        reference.push(k)
+                    }
+                });
+                let mut visited = Vec::new();
+                for_each_node(&st, &grid.layout, |k| visited.push(k));
+                assert_eq!(visited, reference, "{shape:?}, D = {D}, point {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_marked_nodes_are_the_nodes_of_non_zero_weight() {
+        nodes_agree::<2>();
+        nodes_agree::<3>();
     }
 }
