@@ -24,6 +24,7 @@ impl<const D: usize> Mpm<D> {
         order.sort_by_key(|&i| keys[i]);
         if order.iter().enumerate().any(|(k, &i)| k != i) {
             self.store.permute(&order);
+            self.reordered = true;
         }
     }
 
@@ -61,12 +62,21 @@ impl<const D: usize> Mpm<D> {
             p.refresh(&self.grid);
         }
         let (shape, inv) = (self.shape, self.inv_dx);
+        // A sleeping point has not moved: its stencil is the last step's, unless the store
+        // was reordered since (`crate::sleep`).
+        let reordered = std::mem::take(&mut self.reordered);
+        let keep = self.points_keeping_stencils(reordered);
         self.stencils.resize(self.store.len(), Stencil::default());
         self.stencils
             .par_iter_mut()
             .with_min_len(POINTS_PER_HEAVY_TASK)
             .zip(self.store.position.par_iter())
-            .for_each(|(s, x)| *s = Stencil::new(shape, x, inv));
+            .enumerate()
+            .for_each(|(p, (s, x))| {
+                if !keep.as_ref().is_some_and(|k| k[p]) {
+                    *s = Stencil::new(shape, x, inv)
+                }
+            });
         // Sleeping (`crate::sleep`): only the points that act on a node an awake point reads.
         match self.sleeping_scatter() {
             None => self.slabs.build(&self.stencils, &self.grid.layout),

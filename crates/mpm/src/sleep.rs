@@ -144,6 +144,17 @@ fn for_each_node<const D: usize>(s: &Stencil<D>, layout: &Layout<D>, mut f: impl
 }
 
 impl<const D: usize> Mpm<D> {
+    /// In `Stencils`, before the stencils: the points that slept through the last step, so
+    /// have not moved since their stencil (a function of the position only) was built, when
+    /// the store was not reordered since (`reordered`). None when every stencil is rebuilt.
+    pub(crate) fn points_keeping_stencils(&self, reordered: bool) -> Option<Vec<bool>> {
+        let sleep = self.sleep.as_ref().filter(|s| s.any)?;
+        if reordered || self.stencils.len() != self.store.len() {
+            return None;
+        }
+        Some(sleep.asleep.clone())
+    }
+
     /// In `Stencils`, after the stencils: which points are asleep this step, and which of
     /// them scatter (those with a node an awake point shares). Returns the points to scatter,
     /// or None when every point scatters (nobody asleep, or sleeping off).
@@ -158,6 +169,10 @@ impl<const D: usize> Mpm<D> {
         sleep.any = sleep.asleep.iter().any(|&a| a);
         if !sleep.any {
             return None;
+        }
+        if sleep.asleep.iter().all(|&a| a) {
+            // Nobody awake: no node is read, nobody scatters.
+            return Some(vec![false; sleep.asleep.len()]);
         }
         let layout = self.grid.layout;
         let asleep = std::mem::take(&mut sleep.asleep);
@@ -195,7 +210,11 @@ impl<const D: usize> Mpm<D> {
             .iter()
             .map(|v| bounds.slow_sq(v.norm_squared()))
             .collect();
-        sleep.mark(&self.stencils, &layout, |p| !slow[p]);
+        // Everyone slow: no node is marked, so no neighbourhood to look at.
+        let any_fast = slow.iter().any(|&s| !s);
+        if any_fast {
+            sleep.mark(&self.stencils, &layout, |p| !slow[p]);
+        }
         let sleep = &*sleep;
         let stencils = &self.stencils;
         let clocks = st.sleep_clock.as_mut().expect("allocated in new");
@@ -204,7 +223,7 @@ impl<const D: usize> Mpm<D> {
             .with_min_len(POINTS_PER_HEAVY_TASK)
             .enumerate()
             .filter_map(|(p, c)| {
-                let calm = slow[p] && !sleep.touches_mark(&stencils[p], &layout);
+                let calm = slow[p] && !(any_fast && sleep.touches_mark(&stencils[p], &layout));
                 let was = sleep.asleep.get(p).copied().unwrap_or(false);
                 *c = bounds.tick(*c, calm, dt, t);
                 (bounds.asleep(*c) && !was).then_some(p)

@@ -65,6 +65,8 @@ pub struct Mpm<const D: usize> {
     pub(crate) water: Option<WaterState<D>>,
     /// Sleeping points (`numerics.sleep`; None when off, `crate::sleep`).
     pub(crate) sleep: Option<Sleep>,
+    /// Whether the store was reordered since the stencils were last built.
+    pub(crate) reordered: bool,
     // The plan and the run's bookkeeping.
     pub(crate) plan: Plan,
     pub(crate) clock: StageClock,
@@ -200,6 +202,7 @@ impl<const D: usize> Mpm<D> {
                 equalise: Default::default(),
             }),
             sleep: sleep_bounds.map(Sleep::new),
+            reordered: true,
             clock: StageClock::new(plan.stages.len()),
             plan,
             facts,
