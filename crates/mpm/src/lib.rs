@@ -58,6 +58,15 @@
 //! past an end re-enter at the other, the potential energy of the jump kept for the energy
 //! check (`Solver::potential_energy_offset_j`). The period is a whole number of cells.
 //!
+//! With sleeping on (`numerics.sleep`, the rule of `landslide_core::sleep`; `sleep.rs`) a
+//! last stage ticks every point's sleep clock: it runs while the point and every point sharing
+//! a node of non-zero weight with it are slower than the bound, and a point whose clock
+//! reaches the hold time sleeps (velocity zero). A sleeping point skips G2P, the constitutive
+//! update, the remap, the move and the projection, keeps its stencil, and scatters its mass
+//! and stress and gravity forces in P2G only where an awake point shares a node, so every
+//! node an awake point reads holds what it would without sleeping; a fast point reaching its
+//! nodes wakes it.
+//!
 //! The boundary geometry (which nodes are in a boundary's band, with which normals) is
 //! evaluated once per node and step and reused by the three contact passes and the projection.
 //!
@@ -67,6 +76,7 @@
 //! # Layout (which file owns which part)
 //! * `solver.rs`: [`Mpm`], its fields (grouped by owner), [`Mpm::new`] (the assembly of the
 //!   parts below, in order) and the `Solver` impl; `step` is the plan loop.
+//! * `sleep.rs`: sleeping points (their flags, the live nodes, the clock stage, the facts).
 //! * [`plan`]: the [`Stage`] enum, the stage names, and `build_plan`, the one function that
 //!   chooses the stages and lists the skipped terms from the scene and `numerics.mpm`.
 //! * [`numerics`]: `numerics.mpm`, parsed and defaulted. [`materials`]: per material the law,
