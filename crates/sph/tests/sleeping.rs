@@ -287,3 +287,46 @@ fn a_sleeping_run_resumes_bit_for_bit() {
     println!("{steps} steps, resumed identically");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn sleeping_is_refused_with_verlet_and_with_saturated_soil() {
+    // Verlet: its update reads every particle's previous step; saturated soil: a sleeper's
+    // pass inputs would keep a stale pore pressure. Both: one error at numerics.sleep.enabled.
+    let src = landslide_core::SceneSource::new("test.json", ".");
+    let refused = |json: &str| {
+        let sc = landslide_core::parse_scene_str(json, &src)
+            .expect("parse")
+            .validate::<2>(&src)
+            .expect("validate");
+        let store = landslide_core::seed_particles(&sc).expect("seed");
+        match landslide_sph::Sph::new(&sc, store) {
+            Ok(_) => panic!("sleeping accepted"),
+            Err(e) => e,
+        }
+    };
+    let on = serde_json::json!({"enabled": true, "speed_m_s": 0.01});
+    let mut verlet: serde_json::Value = serde_json::from_str(&tank::<2>(0.2, 0.02)).unwrap();
+    verlet["numerics"] = serde_json::json!({"sph": {"integrator": "verlet"}, "sleep": on});
+    let e = refused(&verlet.to_string());
+    assert_eq!(e.path, "numerics.sleep.enabled", "{e}");
+    assert!(e.to_string().contains("symplectic"), "{e}");
+    let wedge = r#"{
+      "name": "wedge", "dimension": 2, "gravity": [0.0, -9.81], "dp": 0.02,
+      "domain": {"min": [-0.05, -0.05], "max": [0.65, 0.8]},
+      "materials": {
+        "water": {"density": 1000.0, "rheology": {"law": "newtonian", "viscosity": 0.001}},
+        "sand": {"density": 2000.0, "pore_water": {"porosity": 0.4, "hydraulic_conductivity": 1e-4},
+                 "rheology": {"law": "mohr_coulomb", "young_modulus": 2e6, "poisson_ratio": 0.3,
+                              "cohesion": 0.0, "friction_angle": 30.0}}
+      },
+      "bodies": [{"shape": {"triangle": {"vertices": [[0.0, 0.0], [0.2, 0.0], [0.0, 0.2]]}}, "material": "sand", "phase": "soil"}],
+      "water": {"material": "water", "level": 0.25, "region": {"min": [0.0, 0.0], "max": [0.6, 0.35]}},
+      "boundaries": [{"geometry": {"container": {"min": [0.0, 0.0], "max": [0.6, 0.7], "open_top": true}}}],
+      "end_time": 0.06, "output": {"interval": 0.02},
+      "numerics": {"sleep": {"enabled": true}}
+    }"#;
+    let e = refused(wedge);
+    assert_eq!(e.path, "numerics.sleep.enabled", "{e}");
+    assert!(e.to_string().contains("saturated soil"), "{e}");
+    assert!(!e.to_string().contains('\n'));
+}

@@ -5,9 +5,10 @@
 //! the restored positions would sum in another order), the positions it was built at, and
 //! the solver's own per-particle columns (wall normals and contact kinds, permuted with the
 //! store; EOS viscosities; Verlet history) and, last, the counts of active wall particles
-//! (`active.rs`; optional, so that a checkpoint written before them still restores). The idle
-//! walls' mask is not kept: a restored run steps every particle until its next list build,
-//! which gives the same values. Everything else is rebuilt every step.
+//! (`active.rs`; optional, so that a checkpoint written before them still restores), and with
+//! sleeping on its time, pending check and mask (`sleeping.rs`). The idle walls' mask is not
+//! kept: a restored run steps every wall particle until its next list build, which gives the
+//! same values. Everything else is rebuilt every step.
 
 use super::Sph;
 use landslide_core::checkpoint::{StateReader, StateWriter};

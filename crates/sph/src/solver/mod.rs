@@ -117,6 +117,15 @@ impl<const D: usize> Sph<D> {
         // geostatic start was tried and made mediterranean-2d fail earlier, step ≈ 400 vs 590);
         // saturated ones from the K0 effective stress (`multiphase.rs`).
         let sleep = landslide_core::sleep::SleepBounds::of(scene).map(Sleeping::new);
+        if sleep.is_some() && multi.is_some() {
+            // A sleeper's pass inputs would keep a pore pressure the water around it changes
+            // (and a restored run would recompute them from the new one); MPM refuses it too.
+            return Err(SceneError::new(
+                file,
+                "numerics.sleep.enabled",
+                "sleeping is not supported with saturated soil (soil and water as two phases)",
+            ));
+        }
         if sleep.is_some() && num.integrator != Integrator::Symplectic {
             return Err(SceneError::new(
                 file,

@@ -15,7 +15,9 @@
 //! gives it, with v = 0, the inputs it keeps while asleep. Waking is immediate: a sleeping
 //! particle with a neighbour faster than the bound is back in the loops from the next step
 //! (its inputs are recomputed there). Symplectic integrator only: Verlet's density update
-//! reads the previous step's value of every particle (refused at set-up).
+//! reads the previous step's value of every particle (refused at set-up). Not with saturated
+//! soil: a sleeper's inputs would keep a pore pressure the water around it changes (refused,
+//! as by MPM).
 
 use super::Sph;
 use crate::pass::Deriv;
